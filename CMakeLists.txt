@@ -1,0 +1,36 @@
+cmake_minimum_required(VERSION 3.25)
+project(comot VERSION 0.1.0 LANGUAGES CXX)
+
+option(COMOT_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(COMOT_BUILD_BENCH "Build the Google Benchmark targets" ON)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.11 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+include(cmake/comot_targets.cmake)
+
+add_subdirectory(engine)
+add_subdirectory(data)
+add_subdirectory(clients)
+
+if(COMOT_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+if(COMOT_BUILD_BENCH)
+  find_package(benchmark REQUIRED)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,12 @@
+function(comot_benchmark name)
+  add_executable(${name} ${name}.cc)
+  target_link_libraries(${name} PRIVATE comot_engine benchmark::benchmark)
+  comot_warnings(${name})
+endfunction()
+
+comot_benchmark(boids_bench)
+comot_benchmark(classifier_bench)
+# A plain program: data-set generation and CART training take minutes, not micro-iterations.
+add_executable(knowledge_base_bench knowledge_base_bench.cc)
+target_link_libraries(knowledge_base_bench PRIVATE comot_engine)
+comot_warnings(knowledge_base_bench)

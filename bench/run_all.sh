@@ -1,0 +1,7 @@
+#!/usr/bin/env bash
+# Runs every benchmark and prints its figures: bench/run_all.sh BUILD_DIR
+set -euo pipefail
+build=${1:-build}
+"$build/bench/boids_bench" --benchmark_counters_tabular=true
+"$build/bench/classifier_bench"
+"$build/bench/knowledge_base_bench"

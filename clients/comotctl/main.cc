@@ -1,0 +1,24 @@
+// comotctl: the command line of comot — data sets, knowledge bases, simulation.
+#include <iostream>
+
+#include "clients/comotctl/cli_support.h"
+#include "clients/comotctl/commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"comotctl: automatic collective-motion tuning (comot) command line"};
+  app.require_subcommand(1);
+  comot::cli::GlobalOptions global;
+  app.add_flag("--json", global.json, "Print machine-readable JSON instead of tables");
+  comot::cli::AddDatasetCommands(app, global);
+  comot::cli::AddKnowledgeBaseCommands(app, global);
+  comot::cli::AddSimulateCommands(app, global);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  } catch (const comot::cli::CommandError& e) {
+    std::cerr << "comotctl: " << e.what() << "\n";
+    return e.exit_code();
+  }
+  return 0;
+}

@@ -1,0 +1,18 @@
+# Warnings are errors for our own code only; third-party headers come in as SYSTEM includes.
+function(comot_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                         -Wno-sign-conversion -Werror)
+endfunction()
+
+# Turns a data file into a C++ translation unit exposing `std::string_view <symbol>()`, so binaries
+# carry their defaults (knowledge base, presets) and run from any directory.
+function(comot_embed_file target input symbol)
+  set(out "${CMAKE_CURRENT_BINARY_DIR}/embedded_${symbol}.cc")
+  add_custom_command(
+    OUTPUT "${out}"
+    COMMAND ${CMAKE_COMMAND} -DINPUT=${input} -DOUTPUT=${out} -DSYMBOL=${symbol}
+            -P "${PROJECT_SOURCE_DIR}/cmake/embed_file.cmake"
+    DEPENDS "${input}" "${PROJECT_SOURCE_DIR}/cmake/embed_file.cmake"
+    COMMENT "Embedding ${input}")
+  target_sources(${target} PRIVATE "${out}")
+endfunction()

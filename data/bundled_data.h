@@ -1,0 +1,12 @@
+// The artefacts shipped in data/, embedded at build time. Empty views mean the artefact was absent
+// when the binary was built.
+#pragma once
+
+#include <string_view>
+
+namespace comot::embedded {
+
+std::string_view PresetsJson();
+std::string_view KnowledgeBaseJson();
+
+}  // namespace comot::embedded

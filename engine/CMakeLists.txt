@@ -1,0 +1,23 @@
+# The science: pure C++ with no I/O, no gRPC, no SQLite.
+add_library(comot_engine STATIC
+  boids/boid_simulator.cc
+  features/feature_view.cc
+  features/neighbour_grid.cc
+  features/temporal_features.cc
+  platform/param_sampling.cc
+  platform/platform_description.cc
+  platform/presets.cc
+  platform/swarm_params.cc
+  recognition/cart.cc
+  recognition/dataset_generator.cc
+  recognition/decision_tree.cc
+  recognition/evaluation.cc
+  recognition/knowledge_base.cc
+  recognition/labelled_dataset.cc
+  recognition/rater.cc
+  recognition/uci_csv.cc
+  recognition/window_scoring.cc
+)
+target_include_directories(comot_engine PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(comot_engine PUBLIC nlohmann_json::nlohmann_json Threads::Threads)
+comot_warnings(comot_engine)

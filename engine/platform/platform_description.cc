@@ -1,0 +1,99 @@
+#include "engine/platform/platform_description.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace comot {
+
+std::string PlatformDescription::UnitOf(Param p) const {
+  switch (p) {
+    case Param::kVmax:
+    case Param::kVmin:
+      return speed_unit;
+    case Param::kRs:
+    case Param::kRc:
+    case Param::kRa:
+      return length_unit;
+    default:
+      return "1";
+  }
+}
+
+PlatformDescription BoidPlatform() {
+  PlatformDescription boids;
+  boids.name = "boids";
+  boids.agent_count = 200;
+  boids.arena_width = 1000.0;
+  boids.arena_height = 1000.0;
+  boids.tick_seconds = 0.0;
+  boids.length_unit = "boid";
+  boids.speed_unit = "boid/tick";
+  auto set = [&](Param p, double lo, double hi) { boids.bounds[static_cast<int>(p)] = {lo, hi}; };
+  set(Param::kWs, 0.0, 1.0);
+  set(Param::kWa, 0.0, 1.0);
+  set(Param::kWc, 0.0, 0.2);
+  set(Param::kVmax, 0.5, 6.0);
+  set(Param::kVmin, 0.0, 6.0);
+  set(Param::kRs, 5.0, 100.0);
+  set(Param::kRc, 20.0, 500.0);
+  set(Param::kRa, 20.0, 500.0);
+  set(Param::kPs, 0.0, 1.0);
+  set(Param::kPc, 0.0, 1.0);
+  set(Param::kPa, 0.0, 1.0);
+  return boids;
+}
+
+SwarmParams Clamp(const PlatformDescription& platform, SwarmParams params) {
+  for (int i = 0; i < kParamCount; ++i) {
+    params.values[i] = std::clamp(params.values[i], platform.bounds[i].min, platform.bounds[i].max);
+  }
+  params[Param::kVmin] = std::min(params[Param::kVmin], params[Param::kVmax]);
+  return params;
+}
+
+Status Validate(const PlatformDescription& platform, const SwarmParams& params) {
+  for (int i = 0; i < kParamCount; ++i) {
+    const double v = params.values[i];
+    const ParamBounds& b = platform.bounds[i];
+    if (!std::isfinite(v)) {
+      return Status::InvalidArgument(std::string(kParamNames[i]) + " is not a finite number");
+    }
+    if (v < b.min || v > b.max) {
+      std::ostringstream msg;
+      msg << kParamNames[i] << " = " << v << " is outside [" << b.min << ", " << b.max << "] "
+          << platform.UnitOf(static_cast<Param>(i)) << " for platform " << platform.name;
+      return Status::InvalidArgument(msg.str());
+    }
+  }
+  if (params[Param::kVmin] > params[Param::kVmax]) {
+    return Status::InvalidArgument("Vmin must not exceed Vmax");
+  }
+  return Status::Ok();
+}
+
+SwarmParams ActionScale(const PlatformDescription& platform, double fraction) {
+  SwarmParams omega;
+  for (int i = 0; i < kParamCount; ++i) omega.values[i] = fraction * platform.bounds[i].span();
+  return omega;
+}
+
+SwarmParams Normalise(const PlatformDescription& platform, const SwarmParams& params) {
+  SwarmParams unit;
+  for (int i = 0; i < kParamCount; ++i) {
+    const ParamBounds& b = platform.bounds[i];
+    unit.values[i] = b.span() > 0.0 ? (params.values[i] - b.min) / b.span() : 0.0;
+  }
+  return unit;
+}
+
+SwarmParams Denormalise(const PlatformDescription& platform, const SwarmParams& unit) {
+  SwarmParams params;
+  for (int i = 0; i < kParamCount; ++i) {
+    const ParamBounds& b = platform.bounds[i];
+    params.values[i] = b.min + unit.values[i] * b.span();
+  }
+  return params;
+}
+
+}  // namespace comot

@@ -1,0 +1,53 @@
+// PlatformDescription: what a swarm platform is (agent count, arena, control period) and the bounds
+// and units of its 11 parameters. Bounds define the tuner's search space and its action scale ω.
+#pragma once
+
+#include <array>
+#include <string>
+
+#include "engine/common/status.h"
+#include "engine/platform/swarm_params.h"
+
+namespace comot {
+
+struct ParamBounds {
+  double min = 0.0;
+  double max = 0.0;
+  double span() const { return max - min; }
+};
+
+struct PlatformDescription {
+  std::string name;
+  int agent_count = 0;
+  // Arena [0, width] × [0, height] in `length_unit`.
+  double arena_width = 0.0;
+  double arena_height = 0.0;
+  // Wall-clock length of one control tick; boids have none (a tick is one step).
+  double tick_seconds = 0.0;
+  std::string length_unit;
+  std::string speed_unit;
+  std::array<ParamBounds, kParamCount> bounds{};
+
+  const ParamBounds& bound(Param p) const { return bounds[static_cast<int>(p)]; }
+  // Unit of a parameter: weights and probabilities are dimensionless.
+  std::string UnitOf(Param p) const;
+};
+
+// The point-mass boid platform of DESIGN §3.1: 200 agents in 1000 × 1000 boid units.
+PlatformDescription BoidPlatform();
+
+// Clamps every parameter to its bounds, then keeps Vmin ≤ Vmax (Vmin is lowered, because Vmax is the
+// parameter a platform's hardware limits).
+SwarmParams Clamp(const PlatformDescription& platform, SwarmParams params);
+
+// Rejects non-finite values and values outside the bounds, naming the first offending parameter.
+Status Validate(const PlatformDescription& platform, const SwarmParams& params);
+
+// The action scale ω: `fraction` of each parameter's range (the paper's ω is 10 % of its ranges).
+SwarmParams ActionScale(const PlatformDescription& platform, double fraction = 0.1);
+
+// Maps each parameter to [0, 1] by the bounds (the tuner's observation) and back.
+SwarmParams Normalise(const PlatformDescription& platform, const SwarmParams& params);
+SwarmParams Denormalise(const PlatformDescription& platform, const SwarmParams& unit);
+
+}  // namespace comot

@@ -1,0 +1,17 @@
+include(GoogleTest)
+
+function(comot_unit_test name)
+  add_executable(${name} unit/${name}.cc)
+  target_link_libraries(${name} PRIVATE comot_engine GTest::gtest_main GTest::gmock)
+  comot_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+comot_unit_test(swarm_params_test)
+comot_unit_test(boid_simulator_test)
+comot_unit_test(temporal_features_test)
+comot_unit_test(rater_test)
+comot_unit_test(uci_csv_test)
+comot_unit_test(dataset_generator_test)
+comot_unit_test(decision_tree_test)
+comot_unit_test(knowledge_base_test)
