@@ -30,9 +30,11 @@ test: build
 bench: build
 	./bench/run_all.sh $(BUILD_DIR)
 
-# Regenerates data/knowledge_base.json from its fixed seed (a few minutes on 2 cores).
+# Regenerates data/knowledge_base.json from its fixed seed (under a minute on 2 cores), then
+# rebuilds so the binaries embed it.
 knowledge-base: build
 	$(COMOTCTL) kb train --out data/knowledge_base.json
+	$(MAKE) build
 
 clean:
 	rm -rf $(BUILD_DIR)

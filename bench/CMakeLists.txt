@@ -1,6 +1,6 @@
 function(comot_benchmark name)
   add_executable(${name} ${name}.cc)
-  target_link_libraries(${name} PRIVATE comot_engine benchmark::benchmark)
+  target_link_libraries(${name} PRIVATE comot_engine comot_bundled_data benchmark::benchmark)
   comot_warnings(${name})
 endfunction()
 

@@ -1,8 +1,8 @@
 // Times data-set generation and CART training at full size and reports the held-out quality of the
 // knowledge base for each rater and feature view:
 //   knowledge_base_bench [--rows 4000000] [--threads 0]
-// Prints one line per (rater, view): generation seconds, training seconds, and accuracy per
-// agent-row, per window and per configuration on configurations held out from training.
+// Prints one line per (rater, view, training target): generation seconds, training seconds, and
+// accuracy per agent-row, per window and per configuration on configurations held out from training.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -29,8 +29,8 @@ int main(int argc, char** argv) {
     if (flag == "--rows") rows = std::atoll(argv[i + 1]);
     if (flag == "--threads") threads = std::atoi(argv[i + 1]);
   }
-  std::printf("%-7s %-12s %9s %9s %7s %9s %9s %9s %9s\n", "rater", "view", "gen_s", "train_s", "leaves",
-              "row_acc", "win_acc", "cfg_acc", "win_rec");
+  std::printf("%-7s %-12s %-7s %9s %9s %7s %9s %9s %9s %9s %9s\n", "rater", "view", "target", "gen_s",
+              "train_s", "leaves", "row_acc", "win_acc", "cfg_acc", "win_prec", "win_rec");
   for (RaterKind rater : {RaterKind::kLocal, RaterKind::kGlobal}) {
     DatasetSpec spec;
     spec.target_rows = rows;
@@ -43,9 +43,11 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "%s\n", data.status().message().c_str());
       return 1;
     }
-    for (FeatureView view : {FeatureView::kRecognition, FeatureView::kRaw12}) {
+    for (FeatureView view : {FeatureView::kRecognition, FeatureView::kRecognition7, FeatureView::kRaw12}) {
+     for (TrainingTarget target : {TrainingTarget::kAgent, TrainingTarget::kWindow}) {
       KnowledgeBaseTraining training;
       training.view = view;
+      training.target = target;
       training.cart.threads = threads > 0 ? threads : 2;
       const auto train_start = std::chrono::steady_clock::now();
       Result<KnowledgeBase> kb = TrainKnowledgeBase(data->train, training);
@@ -55,10 +57,13 @@ int main(int argc, char** argv) {
         return 1;
       }
       const Evaluation e = Evaluate(*kb, data->test);
-      std::printf("%-7s %-12s %9.1f %9.1f %7d %9.4f %9.4f %9.4f %9.4f\n", std::string(RaterName(rater)).c_str(),
-                  std::string(ViewName(view)).c_str(), generation_seconds, train_seconds, kb->tree().LeafCount(),
-                  e.rows.accuracy(), e.windows.accuracy(), e.configurations.accuracy(), e.windows.recall());
+      std::printf("%-7s %-12s %-7s %9.1f %9.1f %7d %9.4f %9.4f %9.4f %9.4f %9.4f\n",
+                  std::string(RaterName(rater)).c_str(), std::string(ViewName(view)).c_str(),
+                  std::string(TargetName(target)).c_str(), generation_seconds, train_seconds,
+                  kb->tree().LeafCount(), e.rows.accuracy(), e.windows.accuracy(), e.configurations.accuracy(),
+                  e.windows.precision(), e.windows.recall());
       std::fflush(stdout);
+     }
     }
   }
   return 0;

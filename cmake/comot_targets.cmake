@@ -1,7 +1,8 @@
 # Warnings are errors for our own code only; third-party headers come in as SYSTEM includes.
+# -Wrestrict is off: GCC 12 reports it falsely inside std::string's operator+ (GCC bug 105329).
 function(comot_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
-                         -Wno-sign-conversion -Werror)
+                         -Wno-sign-conversion -Wno-restrict -Werror)
 endfunction()
 
 # Turns a data file into a C++ translation unit exposing `std::string_view <symbol>()`, so binaries

@@ -1,6 +1,7 @@
 // `comotctl kb train|evaluate|rules`: the decision-tree knowledge base that recognises swarming.
 #include <fstream>
 #include <iostream>
+#include <thread>
 
 #include "clients/comotctl/cli_support.h"
 #include "clients/comotctl/commands.h"
@@ -34,7 +35,8 @@ void PrintEvaluation(const Evaluation& e) {
                Fixed(m.recall(), 4), std::to_string(m.true_positive), std::to_string(m.false_positive),
                std::to_string(m.true_negative), std::to_string(m.false_negative)});
   };
-  add("agent-row", e.rows);
+  add("agent-row (window label)", e.rows);
+  add("agent-row (agent verdict)", e.agent_rows);
   add("window", e.windows);
   add("configuration", e.configurations);
   std::cout << table.Render();
@@ -43,7 +45,9 @@ void PrintEvaluation(const Evaluation& e) {
 struct TrainOptions {
   DatasetOptions dataset;
   std::string view = "recognition";
+  std::string target;  // empty: the rater's default for generated data, window labels for CSV
   int leaves = KnowledgeBaseTraining{}.target_leaves;
+  std::vector<double> structured_weights = {1.0, 1.15, 1.3, 1.45, 1.6};
   CartOptions cart{};
   std::string train_csv, test_csv, out;
 };
@@ -51,12 +55,17 @@ struct TrainOptions {
 void Train(const TrainOptions& o, const std::string& command_line, bool json) {
   KnowledgeBaseTraining training;
   training.view = *ViewFromName(o.view);
+  const bool from_csv = !o.train_csv.empty();
+  training.target = !o.target.empty() ? *TargetFromName(o.target)
+                    : from_csv        ? TrainingTarget::kWindow
+                                      : DefaultTargetFor(*RaterFromName(o.dataset.rater));
   training.target_leaves = o.leaves;
+  training.structured_weights = o.structured_weights;
   training.cart = o.cart;
   LabelledDataset train, test;
   nlohmann::json data_provenance;
   const DatasetSpec spec = ToSpec(o.dataset);
-  if (!o.train_csv.empty()) {
+  if (from_csv) {
     train = ReadCsvFile(o.train_csv, o.dataset.agents);
     if (!o.test_csv.empty()) test = ReadCsvFile(o.test_csv, o.dataset.agents);
     data_provenance = {{"source", "csv"}, {"train", o.train_csv}, {"test", o.test_csv}};
@@ -106,7 +115,8 @@ void Train(const TrainOptions& o, const std::string& command_line, bool json) {
   }
   std::cout << "knowledge base " << o.out << ": " << kb.tree().LeafCount() << " rules on the "
             << ViewName(kb.view()) << " view (full tree " << provenance["training"]["full_tree_leaves"]
-            << " leaves), trained on " << train.rows() << " rows in " << Fixed(train_seconds, 1)
+            << " leaves, structured-row weight " << provenance["training"]["structured_weight"]
+            << "), trained on " << train.rows() << " rows in " << Fixed(train_seconds, 1)
             << " s, hash " << kb.HashHex() << "\n";
   if (test.rows() > 0) {
     std::cout << "held-out evaluation (" << test.rows() << " rows):\n";
@@ -124,12 +134,21 @@ void AddKnowledgeBaseCommands(CLI::App& app, const GlobalOptions& global) {
   CLI::App* train_cmd = kb->add_subcommand(
       "train", "Generate a labelled data set (or read CSVs), train CART, prune, evaluate, write the JSON rules");
   AddDatasetOptions(train_cmd, train->dataset);
-  train_cmd->add_option("--view", train->view, "Feature view: recognition or raw12")
+  train_cmd->add_option("--view", train->view, "Feature view: recognition, recognition7 or raw12")
       ->capture_default_str()
-      ->check(CLI::IsMember({"recognition", "raw12"}));
+      ->check(CLI::IsMember({"recognition", "recognition7", "raw12"}));
+  train_cmd->add_option("--target", train->target,
+                        "Row labels: agent (rater's per-agent verdict) or window; default agent for the "
+                        "local rater, window for global and for CSV input")
+      ->check(CLI::IsMember({"agent", "window"}));
   train_cmd->add_option("--leaves", train->leaves, "Prune to at most this many rules")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  train_cmd->add_option("--structured-weights", train->structured_weights,
+                        "Candidate weights of structured rows; the tree with the best training "
+                        "per-window accuracy is kept")
+      ->capture_default_str()
+      ->delimiter(',');
   train_cmd->add_option("--max-depth", train->cart.max_depth, "Depth limit of the full tree")->capture_default_str();
   train_cmd->add_option("--min-leaf", train->cart.min_samples_leaf, "Minimum rows per leaf")->capture_default_str();
   train_cmd->add_option("--max-bins", train->cart.max_bins, "Candidate thresholds per feature (0: exact)")
@@ -144,7 +163,9 @@ void AddKnowledgeBaseCommands(CLI::App& app, const GlobalOptions& global) {
         command_line += " " + option->get_name() + " " + option->as<std::string>();
       }
     }
-    train->cart.threads = train->dataset.threads;
+    train->cart.threads = train->dataset.threads > 0
+                              ? train->dataset.threads
+                              : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
     Train(*train, command_line, global.json);
   });
 

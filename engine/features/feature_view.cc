@@ -3,22 +3,41 @@
 namespace comot {
 
 std::string_view ViewName(FeatureView view) {
-  return view == FeatureView::kRaw12 ? "raw12" : "recognition";
+  switch (view) {
+    case FeatureView::kRaw12:
+      return "raw12";
+    case FeatureView::kRecognition7:
+      return "recognition7";
+    default:
+      return "recognition";
+  }
 }
 
 std::optional<FeatureView> ViewFromName(std::string_view name) {
-  if (name == "recognition") return FeatureView::kRecognition;
-  if (name == "raw12") return FeatureView::kRaw12;
+  for (FeatureView view : {FeatureView::kRecognition, FeatureView::kRecognition7, FeatureView::kRaw12}) {
+    if (name == ViewName(view)) return view;
+  }
   return std::nullopt;
 }
 
 int ViewWidth(FeatureView view) {
-  return view == FeatureView::kRaw12 ? kRawFeatureCount : kRecognitionFeatureCount;
+  switch (view) {
+    case FeatureView::kRaw12:
+      return kRawFeatureCount;
+    case FeatureView::kRecognition7:
+      return 7;
+    default:
+      return kRecognitionFeatureCount;
+  }
 }
 
 std::vector<std::string> ViewFeatureNames(FeatureView view) {
   if (view == FeatureView::kRaw12) return {kRawFeatureNames.begin(), kRawFeatureNames.end()};
-  return {"speed", "|A|", "cos(v,A)", "|S|", "|C|", "nAC", "nS"};
+  std::vector<std::string> names = {"speed", "|A|", "cos(v,A)", "|S|", "|C|", "nAC", "nS"};
+  if (view == FeatureView::kRecognition) {
+    names.insert(names.end(), {"|A|/speed", "nS/nAC", "cos(v,C)", "cos(v,S)"});
+  }
+  return names;
 }
 
 }  // namespace comot

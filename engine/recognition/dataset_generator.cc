@@ -70,6 +70,7 @@ LabelledDataset SimulateConfiguration(const DatasetSpec& spec, const SwarmParams
   BoidSimulator sim(spec.arena, params, rng.Next());
   Rater rater(spec.rater);
   std::vector<double> features;
+  std::vector<uint8_t> verdicts;
   for (int start : starts) {
     while (sim.tick() < start) sim.Step();
     WindowRecord record;
@@ -77,7 +78,8 @@ LabelledDataset SimulateConfiguration(const DatasetSpec& spec, const SwarmParams
     record.start_tick = start;
     WindowMeasures window;
     for (int t = 0; t < spec.ticks_per_window; ++t) {
-      window.Add(rater.Measure(sim.frame()));
+      window.Add(rater.Measure(sim.frame(), &verdicts));
+      out.agent_labels.insert(out.agent_labels.end(), verdicts.begin(), verdicts.end());
       sim.Step(&features);
       out.features.insert(out.features.end(), features.begin(), features.end());
     }

@@ -37,6 +37,7 @@ nlohmann::json ConfusionMatrix::ToJson() const {
 
 nlohmann::json Evaluation::ToJson() const {
   nlohmann::json json = {{"rows", rows.ToJson()}, {"windows", windows.ToJson()}};
+  if (agent_rows.total() > 0) json["agent_rows"] = agent_rows.ToJson();
   if (configurations.total() > 0) json["configurations"] = configurations.ToJson();
   return json;
 }
@@ -49,11 +50,18 @@ Evaluation Evaluate(const KnowledgeBase& kb, const LabelledDataset& data) {
     int64_t labelled = 0, predicted = 0, rows = 0;
   };
   std::vector<Pool> pools(data.configurations.size());
+  const bool has_agent_labels = data.agent_labels.size() == static_cast<size_t>(data.rows());
   for (size_t w = 0; w < data.windows.size(); ++w) {
     const WindowRecord& window = data.windows[w];
     const float* rows = data.window_rows(w);
     int64_t predicted = 0;
-    for (int64_t r = 0; r < per_window; ++r) predicted += kb.Classify(rows + r * kRawFeatureCount);
+    for (int64_t r = 0; r < per_window; ++r) {
+      const bool structured = kb.Classify(rows + r * kRawFeatureCount) == 1;
+      predicted += structured;
+      if (has_agent_labels) {
+        result.agent_rows.Add(data.agent_labels[static_cast<size_t>(w * per_window + r)] == 1, structured);
+      }
+    }
     const bool actual = window.label == 1;
     ConfusionMatrix& m = result.rows;
     if (actual) {

@@ -1,6 +1,7 @@
 // Evaluation of a knowledge base against labelled data at three levels: agent-row, window (the
 // window is called structured when ≥ half its rows are) and configuration (all its windows' rows
-// pooled, same rule).
+// pooled, same rule). Rows are scored against their window's label and, where the data carries
+// them, against the rater's per-agent verdicts.
 #pragma once
 
 #include <cstdint>
@@ -27,7 +28,8 @@ struct ConfusionMatrix {
 };
 
 struct Evaluation {
-  ConfusionMatrix rows;
+  ConfusionMatrix rows;         // against the window label of each row
+  ConfusionMatrix agent_rows;   // against the rater's per-agent verdicts; empty when the data has none
   ConfusionMatrix windows;
   ConfusionMatrix configurations;  // empty when the data has no configurations
   nlohmann::json ToJson() const;

@@ -1,6 +1,10 @@
 #include "engine/recognition/knowledge_base.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
+
+#include "engine/recognition/evaluation.h"
 
 namespace comot {
 namespace {
@@ -21,28 +25,45 @@ KnowledgeBase::KnowledgeBase(FeatureView view, DecisionTree tree, nlohmann::json
     : view_(view), tree_(std::move(tree)), classifier_(tree_), provenance_(std::move(provenance)) {}
 
 uint8_t KnowledgeBase::Classify(const float* raw_row) const {
-  float projected[kRawFeatureCount];
+  float projected[kMaxViewWidth];
   ProjectRow(view_, raw_row, projected);
   return classifier_.Predict(projected);
 }
 
-double KnowledgeBase::StructuredFraction(std::span<const double> raw_rows) const {
-  const size_t n = raw_rows.size() / kRawFeatureCount;
-  if (n == 0) return 0.0;
+namespace {
+
+// Projects and classifies rows in stack-sized blocks, so the classifier walks several rows in lock
+// step without an allocation per window.
+template <typename In>
+int64_t CountStructuredRows(FeatureView view, const FlatClassifier& classifier, const In* raw_rows,
+                            int64_t rows) {
+  constexpr int64_t kBlock = 256;
+  float projected[kBlock * kMaxViewWidth];
+  const int width = ViewWidth(view);
   int64_t structured = 0;
-  float projected[kRawFeatureCount];
-  for (size_t r = 0; r < n; ++r) {
-    ProjectRow(view_, raw_rows.data() + r * kRawFeatureCount, projected);
-    structured += classifier_.Predict(projected);
+  for (int64_t first = 0; first < rows; first += kBlock) {
+    const int64_t count = std::min(kBlock, rows - first);
+    for (int64_t r = 0; r < count; ++r) {
+      ProjectRow(view, raw_rows + (first + r) * kRawFeatureCount, projected + r * width);
+    }
+    structured += classifier.CountStructured(projected, count, width);
   }
-  return static_cast<double>(structured) / static_cast<double>(n);
+  return structured;
+}
+
+}  // namespace
+
+double KnowledgeBase::StructuredFraction(std::span<const double> raw_rows) const {
+  const auto rows = static_cast<int64_t>(raw_rows.size() / kRawFeatureCount);
+  if (rows == 0) return 0.0;
+  return static_cast<double>(CountStructuredRows(view_, classifier_, raw_rows.data(), rows)) /
+         static_cast<double>(rows);
 }
 
 double KnowledgeBase::StructuredFraction(const float* raw_rows, int64_t rows) const {
   if (rows <= 0) return 0.0;
-  int64_t structured = 0;
-  for (int64_t r = 0; r < rows; ++r) structured += Classify(raw_rows + r * kRawFeatureCount);
-  return static_cast<double>(structured) / static_cast<double>(rows);
+  return static_cast<double>(CountStructuredRows(view_, classifier_, raw_rows, rows)) /
+         static_cast<double>(rows);
 }
 
 std::string KnowledgeBase::ToJson() const {
@@ -98,28 +119,85 @@ std::vector<float> ProjectRows(FeatureView view, const LabelledDataset& data) {
   return out;
 }
 
+std::string_view TargetName(TrainingTarget target) {
+  return target == TrainingTarget::kAgent ? "agent" : "window";
+}
+
+std::optional<TrainingTarget> TargetFromName(std::string_view name) {
+  if (name == "agent") return TrainingTarget::kAgent;
+  if (name == "window") return TrainingTarget::kWindow;
+  return std::nullopt;
+}
+
+TrainingTarget DefaultTargetFor(RaterKind rater) {
+  return rater == RaterKind::kLocal ? TrainingTarget::kAgent : TrainingTarget::kWindow;
+}
+
 Result<KnowledgeBase> TrainKnowledgeBase(const LabelledDataset& train,
                                          const KnowledgeBaseTraining& options) {
   if (train.rows() == 0) return Status::InvalidArgument("the training set is empty");
   if (options.target_leaves < 1) return Status::InvalidArgument("target_leaves must be at least 1");
-  const std::vector<float> rows = ProjectRows(options.view, train);
-  std::vector<uint8_t> labels(static_cast<size_t>(train.rows()));
-  for (size_t w = 0; w < train.windows.size(); ++w) {
-    std::fill_n(labels.begin() + static_cast<long>(w * train.rows_per_window()), train.rows_per_window(),
-                train.windows[w].label);
+  std::vector<uint8_t> labels;
+  if (options.target == TrainingTarget::kAgent) {
+    if (train.agent_labels.size() != static_cast<size_t>(train.rows())) {
+      return Status::InvalidArgument(
+          "the training set has no per-agent labels (imported data has only snapshot labels): "
+          "train on window labels instead");
+    }
+    labels = train.agent_labels;
+  } else {
+    labels.resize(static_cast<size_t>(train.rows()));
+    for (size_t w = 0; w < train.windows.size(); ++w) {
+      std::fill_n(labels.begin() + static_cast<long>(w * train.rows_per_window()),
+                  train.rows_per_window(), train.windows[w].label);
+    }
   }
-  Result<DecisionTree> full = TrainCart(rows.data(), train.rows(), ViewWidth(options.view),
-                                        labels.data(), nullptr, options.cart);
-  if (!full.ok()) return full.status();
+  if (options.structured_weights.empty()) {
+    return Status::InvalidArgument("give at least one structured-row weight");
+  }
+  const std::vector<float> rows = ProjectRows(options.view, train);
+  std::vector<float> weights(labels.size());
+  nlohmann::json candidates = nlohmann::json::array();
+  std::optional<KnowledgeBase> best;
+  double best_accuracy = -1.0;
+  for (double structured_weight : options.structured_weights) {
+    if (!(structured_weight > 0.0) || !std::isfinite(structured_weight)) {
+      return Status::InvalidArgument("structured-row weights must be positive and finite");
+    }
+    for (size_t r = 0; r < labels.size(); ++r) {
+      weights[r] = labels[r] ? static_cast<float>(structured_weight) : 1.0f;
+    }
+    Result<DecisionTree> full = TrainCart(rows.data(), train.rows(), ViewWidth(options.view),
+                                          labels.data(), weights.data(), options.cart);
+    if (!full.ok()) return full.status();
+    KnowledgeBase kb(options.view, PruneToLeaves(*full, options.target_leaves));
+    const double accuracy = Evaluate(kb, train).windows.accuracy();
+    candidates.push_back({{"structured_weight", structured_weight},
+                          {"full_tree_leaves", full->LeafCount()},
+                          {"train_window_accuracy", accuracy}});
+    if (accuracy > best_accuracy) {
+      best_accuracy = accuracy;
+      best = std::move(kb);
+    }
+  }
   nlohmann::json provenance = {
       {"training",
        {{"rows", train.rows()},
-        {"full_tree_leaves", full->LeafCount()},
+        {"target", TargetName(options.target)},
         {"target_leaves", options.target_leaves},
         {"max_depth", options.cart.max_depth},
         {"min_samples_leaf", options.cart.min_samples_leaf},
-        {"max_bins", options.cart.max_bins}}}};
-  return KnowledgeBase(options.view, PruneToLeaves(*full, options.target_leaves), provenance);
+        {"max_bins", options.cart.max_bins},
+        {"candidates", candidates}}}};
+  for (const auto& candidate : candidates) {
+    if (candidate["train_window_accuracy"] == best_accuracy) {
+      provenance["training"]["structured_weight"] = candidate["structured_weight"];
+      provenance["training"]["full_tree_leaves"] = candidate["full_tree_leaves"];
+      break;
+    }
+  }
+  best->set_provenance(std::move(provenance));
+  return std::move(*best);
 }
 
 }  // namespace comot

@@ -4,9 +4,11 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -15,6 +17,7 @@
 #include "engine/recognition/cart.h"
 #include "engine/recognition/decision_tree.h"
 #include "engine/recognition/labelled_dataset.h"
+#include "engine/recognition/rater.h"
 
 namespace comot {
 
@@ -53,10 +56,29 @@ class KnowledgeBase {
   nlohmann::json provenance_ = nlohmann::json::object();
 };
 
+// What each training row is labelled with.
+//  kWindow: its window's label, as in the public data set (one label per swarm snapshot).
+//  kAgent: the rater's verdict on that agent (LabelledDataset::agent_labels). The classifier then
+//    estimates the share of agents taking part, which is exactly what the local rater thresholds;
+//    with window labels, weakly flocking agents of unstructured windows pull f down in borderline
+//    structured windows (held-out per-window accuracy 0.93 against 0.95 with agent labels).
+enum class TrainingTarget { kWindow, kAgent };
+std::string_view TargetName(TrainingTarget target);  // "window" / "agent"
+std::optional<TrainingTarget> TargetFromName(std::string_view name);
+// The measured better choice per rater: agent verdicts for local, window labels for global.
+TrainingTarget DefaultTargetFor(RaterKind rater);
+
 struct KnowledgeBaseTraining {
   FeatureView view = FeatureView::kRecognition;
+  TrainingTarget target = TrainingTarget::kWindow;
   CartOptions cart{};
   int target_leaves = 73;  // the paper's knowledge base has 73 if-then rules
+  // Candidate weights of structured rows relative to unstructured ones. Pruned to a few dozen
+  // rules, the tree misses more structured rows than it invents, so a window's f runs low and
+  // borderline structured windows read as unstructured; weighting structured rows up evens that
+  // out. With several candidates, one tree is trained per weight and the one with the best
+  // per-window accuracy on the training set is kept (no held-out data is looked at).
+  std::vector<double> structured_weights = {1.0};
 };
 
 // Trains CART on the data set's rows projected onto the view and prunes it to the target size.

@@ -28,6 +28,8 @@ struct LabelledDataset {
   std::vector<SwarmParams> configurations;
   std::vector<WindowRecord> windows;
   std::vector<float> features;  // windows × ticks × agents × kRawFeatureCount, row-major
+  // The rater's verdict on each agent-row (see Rater); empty when unknown, as for imported data.
+  std::vector<uint8_t> agent_labels;
 
   int64_t rows_per_window() const { return static_cast<int64_t>(agents) * ticks_per_window; }
   int64_t rows() const { return static_cast<int64_t>(windows.size()) * rows_per_window(); }

@@ -24,7 +24,7 @@ std::optional<RaterKind> RaterFromName(std::string_view name) {
   return std::nullopt;
 }
 
-SwarmMeasures Rater::Measure(const SwarmFrame& frame) {
+SwarmMeasures Rater::Measure(const SwarmFrame& frame, std::vector<uint8_t>* agent_verdicts) {
   const size_t n = frame.size();
   SwarmMeasures measures;
   if (n == 0) return measures;
@@ -32,6 +32,7 @@ SwarmMeasures Rater::Measure(const SwarmFrame& frame) {
   grid_.Build(frame.x, frame.y, config_.link_distance);
   group_parent_.resize(n);
   group_size_.assign(n, 1);
+  flocking_.assign(n, 0);
   for (size_t i = 0; i < n; ++i) group_parent_[i] = static_cast<int>(i);
 
   auto unit = [&](size_t j, double& ux, double& uy) {
@@ -72,12 +73,34 @@ SwarmMeasures Rater::Measure(const SwarmFrame& frame) {
     if (neighbours >= config_.min_neighbours) {
       const double norm = std::hypot(heading_x, heading_y);
       const double cosine = norm > 0.0 ? (ux * heading_x + uy * heading_y) / norm : 0.0;
-      if (cosine >= config_.min_heading_cosine) ++flocking;
+      if (cosine >= config_.min_heading_cosine) {
+        ++flocking;
+        flocking_[i] = 1;
+      }
     }
   }
   int largest = 0;
+  int largest_root = 0;
   for (size_t i = 0; i < n; ++i) {
-    if (group_parent_[i] == static_cast<int>(i)) largest = std::max(largest, group_size_[i]);
+    if (group_parent_[i] == static_cast<int>(i) && group_size_[i] > largest) {
+      largest = group_size_[i];
+      largest_root = static_cast<int>(i);
+    }
+  }
+  if (agent_verdicts) {
+    agent_verdicts->resize(n);
+    if (config_.kind == RaterKind::kLocal) {
+      std::copy(flocking_.begin(), flocking_.end(), agent_verdicts->begin());
+    } else {
+      const double norm = std::hypot(sum_ux, sum_uy);
+      for (size_t i = 0; i < n; ++i) {
+        double ux = 0.0, uy = 0.0;
+        unit(i, ux, uy);
+        const double cosine = norm > 0.0 ? (ux * sum_ux + uy * sum_uy) / norm : 0.0;
+        (*agent_verdicts)[i] = FindRoot(group_parent_, static_cast<int>(i)) == largest_root &&
+                               cosine >= config_.min_polarisation;
+      }
+    }
   }
   const double count = static_cast<double>(n);
   measures.flocking_share = flocking / count;

@@ -7,9 +7,14 @@
 //    as they would to a person watching.
 //  - global: polarisation |Σ v/|v|| / N ≥ min_polarisation and the largest connected group (agents
 //    linked within link_distance) holds ≥ min_largest_group of the swarm.
+// Besides the window verdict the rater gives a verdict per agent — local: the agent is flocking;
+// global: it belongs to the largest group and heads within min_polarisation (as a cosine) of the
+// swarm's mean heading. A knowledge base trained on these agent verdicts estimates the share of
+// agents taking part, which is what the window verdict thresholds.
 // The rater works in boid space only; robots are judged by the knowledge base on transferred features.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string_view>
 #include <vector>
@@ -44,7 +49,8 @@ class Rater {
  public:
   explicit Rater(RaterConfig config = {}) : config_(config) {}
 
-  SwarmMeasures Measure(const SwarmFrame& frame);
+  // Measures one frame; if `agent_verdicts` is given it receives one 0/1 verdict per agent.
+  SwarmMeasures Measure(const SwarmFrame& frame, std::vector<uint8_t>* agent_verdicts = nullptr);
   // The verdict on a window from the mean of its frames' measures.
   bool Structured(const SwarmMeasures& window_mean) const;
   const RaterConfig& config() const { return config_; }
@@ -54,6 +60,7 @@ class Rater {
   NeighbourGrid grid_;
   std::vector<int> group_parent_;
   std::vector<int> group_size_;
+  std::vector<uint8_t> flocking_;
 };
 
 // Accumulates frame measures into a window mean.

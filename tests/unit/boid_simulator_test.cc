@@ -89,9 +89,10 @@ TEST(BoidSimulator, ProbabilityZeroTurnsEveryRuleOff) {
 
 TEST(BoidSimulator, ProbabilityOneAppliesEquationOneToEveryAgent) {
   SwarmParams p = Flocking();
-  p[Param::kVmax] = 1e6;  // no clamp, so Eq. 1 can be checked exactly
+  BoidSimulator sim({}, p, 9);  // starts at flocking speeds
+  p[Param::kVmax] = 1e6;        // then no clamp, so Eq. 1 can be checked exactly
   p[Param::kVmin] = 0.0;
-  BoidSimulator sim({}, p, 9);
+  sim.SetParams(p);
   const SwarmFrame before = sim.frame();
   const std::vector<double> f = testing::ReferenceFeatures(before, RadiiOf(p));
   std::vector<double> reported;
@@ -124,7 +125,8 @@ TEST(BoidSimulator, ProbabilityHalfAppliesARuleToAboutHalfTheAgents) {
   p[Param::kRa] = 400;  // everybody has neighbours
   int changed = 0, total = 0;
   for (int seed = 0; seed < 20; ++seed) {
-    BoidSimulator sim({}, p, seed);
+    BoidSimulator sim({}, Flocking(), seed);
+    sim.SetParams(p);
     const SwarmFrame before = sim.frame();
     sim.Step();
     for (size_t i = 0; i < before.size(); ++i) {

@@ -102,11 +102,22 @@ TEST(FeatureView, ProjectsTheDocumentedQuantities) {
   EXPECT_DOUBLE_EQ(view[4], 13.0);
   EXPECT_DOUBLE_EQ(view[5], 9.0);
   EXPECT_DOUBLE_EQ(view[6], 2.0);
-  // No neighbours: cos(v, A) is defined as 0, not NaN.
-  raw[kAx] = raw[kAy] = 0;
+  EXPECT_DOUBLE_EQ(view[7], 0.4);                          // |A| / speed
+  EXPECT_DOUBLE_EQ(view[8], 2.0 / 9.0);                    // nS / nAC
+  EXPECT_DOUBLE_EQ(view[9], (3 * -5 + 4 * 12) / 65.0);     // cos(v, C)
+  EXPECT_DOUBLE_EQ(view[10], (3 * 6 + 4 * 8) / 50.0);      // cos(v, S)
+  // No neighbours: cosines and ratios are defined as 0, not NaN.
+  raw[kAx] = raw[kAy] = raw[kCx] = raw[kCy] = raw[kNAC] = 0;
   ProjectRow(FeatureView::kRecognition, raw, view);
   EXPECT_EQ(view[2], 0.0);
-  EXPECT_EQ(ViewFeatureNames(FeatureView::kRecognition).size(), 7u);
+  EXPECT_EQ(view[8], 0.0);
+  EXPECT_EQ(view[9], 0.0);
+  // The DESIGN view is the first seven.
+  double seven[7];
+  ProjectRow(FeatureView::kRecognition7, raw, seven);
+  for (int k = 0; k < 7; ++k) EXPECT_EQ(seven[k], view[k]);
+  EXPECT_EQ(ViewFeatureNames(FeatureView::kRecognition).size(), 11u);
+  EXPECT_EQ(ViewFeatureNames(FeatureView::kRecognition7).size(), 7u);
   EXPECT_EQ(ViewFeatureNames(FeatureView::kRaw12).size(), 12u);
   EXPECT_EQ(ViewFromName("raw12"), FeatureView::kRaw12);
   EXPECT_EQ(ViewFromName("xyz"), std::nullopt);

@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# End-to-end checks of comotctl as a user runs it: real files, real exit codes and messages.
+#   comotctl_test.sh PATH_TO_COMOTCTL
+set -uo pipefail
+ctl=$1
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+failures=0
+
+expect() {  # expect NAME EXPECTED_EXIT PATTERN -- command...
+  local name=$1 want=$2 pattern=$3
+  shift 4
+  local out code
+  out=$("$@" 2>&1)
+  code=$?
+  if [[ $code -ne $want ]] || ! grep -qE -- "$pattern" <<<"$out"; then
+    echo "FAIL $name: exit $code (want $want), output:"
+    echo "$out" | head -20
+    failures=$((failures + 1))
+  else
+    echo "ok   $name"
+  fi
+}
+
+expect "unknown preset" 2 "unknown boids preset 'nope' \(known: .*flock" -- "$ctl" simulate --preset nope
+expect "missing params" 2 "Wc is missing" -- "$ctl" simulate --params Ws=0.1,Wa=0.5
+expect "bad param name" 1 "unknown parameter 'Wz'" -- "$ctl" simulate --preset flock --params Wz=1
+expect "bad param value" 1 "Wa: 'x' is not a finite number" -- "$ctl" simulate --preset flock --params Wa=x
+expect "out of bounds" 1 "Ra = 900 is outside \[20, 500\]" -- "$ctl" simulate --preset flock --params Ra=900
+expect "bad rater" 105 "rater" -- "$ctl" simulate --preset flock --rater human
+expect "no subcommand" 106 "subcommand" -- "$ctl"
+
+expect "simulate preset" 0 "cumulative reward" -- "$ctl" simulate --preset school --windows 5 --trajectory "$work/t.csv"
+lines=$(wc -l <"$work/t.csv")
+[[ $lines -eq $((5 * 10 * 200 + 1)) ]] && echo "ok   trajectory rows" || { echo "FAIL trajectory rows: $lines"; failures=$((failures + 1)); }
+expect "simulate json" 0 '"cumulative_reward"' -- "$ctl" --json simulate --preset drift --windows 2
+
+expect "dataset generate" 0 "train" -- "$ctl" dataset generate --rows 40000 --seed 3 --out "$work/d"
+expect "dataset import" 0 "$work/d-train.csv" -- "$ctl" dataset import "$work/d-train.csv"
+head -c 300 "$work/d-train.csv" >"$work/broken.csv"
+expect "import truncated" 1 "line 1, column [0-9]+: expected 2401 columns" -- "$ctl" dataset import "$work/broken.csv"
+expect "import missing" 1 "cannot open" -- "$ctl" dataset import "$work/nothing.csv"
+
+expect "kb train from csv" 0 "held-out evaluation" -- "$ctl" kb train --train-csv "$work/d-train.csv" --test-csv "$work/d-test.csv" --leaves 9 --out "$work/kb.json"
+expect "kb rules" 0 "^R1 " -- "$ctl" kb rules --kb "$work/kb.json"
+expect "kb evaluate csv" 0 "window" -- "$ctl" kb evaluate --kb "$work/kb.json" --csv "$work/d-test.csv"
+echo '{"format": "comot.knowledge_base.v1"' >"$work/bad.json"
+expect "kb corrupt" 1 "not valid JSON" -- "$ctl" kb rules --kb "$work/bad.json"
+expect "demo" 0 "school .*collective" -- "$ctl" demo
+
+if [[ $failures -ne 0 ]]; then echo "$failures comotctl checks failed"; exit 1; fi
+echo "all comotctl checks passed"
