@@ -7,21 +7,15 @@
 #include <benchmark/benchmark.h>
 
 #include "engine/boids/boid_simulator.h"
+#include "engine/platform/presets.h"
 
 namespace comot {
 namespace {
 
 SwarmParams BenchParams(double cohesion) {
-  SwarmParams p;
-  p[Param::kWs] = 0.5;
-  p[Param::kWa] = 0.5;
+  SwarmParams p =
+      *ParseParamAssignments("Ws=0.5,Wa=0.5,Vmax=4,Vmin=1,Rs=25,Rc=100,Ra=100,Ps=1,Pc=1,Pa=1", {});
   p[Param::kWc] = cohesion;
-  p[Param::kVmax] = 4.0;
-  p[Param::kVmin] = 1.0;
-  p[Param::kRs] = 25;
-  p[Param::kRc] = 100;
-  p[Param::kRa] = 100;
-  p[Param::kPs] = p[Param::kPc] = p[Param::kPa] = 1.0;
   return p;
 }
 

@@ -10,6 +10,7 @@
 #include "engine/recognition/cart.h"
 #include "data/bundled_data.h"
 #include "engine/boids/boid_simulator.h"
+#include "engine/platform/presets.h"
 #include "engine/recognition/decision_tree.h"
 #include "engine/recognition/knowledge_base.h"
 
@@ -142,16 +143,9 @@ void BM_KnowledgeBaseRawRows(benchmark::State& state) {
     state.SkipWithError("no bundled knowledge base");
     return;
   }
-  SwarmParams p;
-  p[Param::kWs] = 0.2;
-  p[Param::kWa] = 0.6;
-  p[Param::kWc] = 0.05;
-  p[Param::kVmax] = 3;
-  p[Param::kVmin] = 1;
-  p[Param::kRs] = 20;
-  p[Param::kRc] = p[Param::kRa] = 150;
-  p[Param::kPs] = p[Param::kPc] = p[Param::kPa] = 1;
-  BoidSimulator sim({}, p, 1);
+  const SwarmParams flock =
+      *ParseParamAssignments("Ws=0.2,Wa=0.6,Wc=0.05,Vmax=3,Vmin=1,Rs=20,Rc=150,Ra=150,Ps=1,Pc=1,Pa=1", {});
+  BoidSimulator sim({}, flock, 1);
   std::vector<double> rows;
   for (int t = 0; t < 50; ++t) {  // a 10 000-row block: 50 frames of 200 boids
     std::vector<double> frame;

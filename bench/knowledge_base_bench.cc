@@ -29,8 +29,8 @@ int main(int argc, char** argv) {
     if (flag == "--rows") rows = std::atoll(argv[i + 1]);
     if (flag == "--threads") threads = std::atoi(argv[i + 1]);
   }
-  std::printf("%-7s %-12s %-7s %9s %9s %7s %9s %9s %9s %9s %9s\n", "rater", "view", "target", "gen_s",
-              "train_s", "leaves", "row_acc", "win_acc", "cfg_acc", "win_prec", "win_rec");
+  std::printf("%-7s %-12s %-7s %9s %9s %7s %7s %9s %9s %9s %9s %9s\n", "rater", "view", "target", "gen_s",
+              "train_s", "leaves", "weight", "row_acc", "win_acc", "cfg_acc", "win_prec", "win_rec");
   for (RaterKind rater : {RaterKind::kLocal, RaterKind::kGlobal}) {
     DatasetSpec spec;
     spec.target_rows = rows;
@@ -57,10 +57,11 @@ int main(int argc, char** argv) {
         return 1;
       }
       const Evaluation e = Evaluate(*kb, data->test);
-      std::printf("%-7s %-12s %-7s %9.1f %9.1f %7d %9.4f %9.4f %9.4f %9.4f %9.4f\n",
+      std::printf("%-7s %-12s %-7s %9.1f %9.1f %7d %7.2f %9.4f %9.4f %9.4f %9.4f %9.4f\n",
                   std::string(RaterName(rater)).c_str(), std::string(ViewName(view)).c_str(),
                   std::string(TargetName(target)).c_str(), generation_seconds, train_seconds,
-                  kb->tree().LeafCount(), e.rows.accuracy(), e.windows.accuracy(), e.configurations.accuracy(),
+                  kb->tree().LeafCount(),
+                  kb->provenance()["training"]["structured_weight"].get<double>(), e.rows.accuracy(), e.windows.accuracy(), e.configurations.accuracy(),
                   e.windows.precision(), e.windows.recall());
       std::fflush(stdout);
      }

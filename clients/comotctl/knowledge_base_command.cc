@@ -47,7 +47,7 @@ struct TrainOptions {
   std::string view = "recognition";
   std::string target;  // empty: the rater's default for generated data, window labels for CSV
   int leaves = KnowledgeBaseTraining{}.target_leaves;
-  std::vector<double> structured_weights = {1.0, 1.15, 1.3, 1.45, 1.6};
+  std::vector<double> structured_weights = KnowledgeBaseTraining{}.structured_weights;
   CartOptions cart{};
   std::string train_csv, test_csv, out;
 };

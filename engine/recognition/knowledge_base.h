@@ -78,7 +78,7 @@ struct KnowledgeBaseTraining {
   // borderline structured windows read as unstructured; weighting structured rows up evens that
   // out. With several candidates, one tree is trained per weight and the one with the best
   // per-window accuracy on the training set is kept (no held-out data is looked at).
-  std::vector<double> structured_weights = {1.0};
+  std::vector<double> structured_weights = {1.0, 1.15, 1.3, 1.45, 1.6};
 };
 
 // Trains CART on the data set's rows projected onto the view and prunes it to the target size.

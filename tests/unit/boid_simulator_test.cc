@@ -6,22 +6,13 @@
 #include "engine/platform/param_sampling.h"
 #include "engine/platform/platform_description.h"
 #include "tests/unit/feature_reference.h"
+#include "tests/unit/test_params.h"
 
 namespace comot {
 namespace {
 
 SwarmParams Flocking() {
-  SwarmParams p;
-  p[Param::kWs] = 0.2;
-  p[Param::kWa] = 0.6;
-  p[Param::kWc] = 0.05;
-  p[Param::kVmax] = 4.0;
-  p[Param::kVmin] = 1.0;
-  p[Param::kRs] = 25;
-  p[Param::kRc] = 100;
-  p[Param::kRa] = 100;
-  p[Param::kPs] = p[Param::kPc] = p[Param::kPa] = 1.0;
-  return p;
+  return testing::Params("Ws=0.2,Wa=0.6,Wc=0.05,Vmax=4,Vmin=1,Rs=25,Rc=100,Ra=100,Ps=1,Pc=1,Pa=1");
 }
 
 double Speed(const SwarmFrame& f, size_t i) { return std::hypot(f.vx[i], f.vy[i]); }

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "engine/recognition/dataset_generator.h"
+#include "tests/unit/test_params.h"
 
 namespace comot {
 namespace {
@@ -57,22 +58,20 @@ TEST(DatasetGenerator, SameSeedSameDataForAnyThreadCount) {
 
 TEST(DatasetGenerator, WindowLabelsAreTheRatersVerdict) {
   const DatasetSpec spec = SmallSpec();
-  SwarmParams p;
-  p[Param::kWs] = 0.1;
-  p[Param::kWa] = 0.9;
-  p[Param::kWc] = 0.1;
-  p[Param::kVmax] = 3;
-  p[Param::kVmin] = 1;
-  p[Param::kRs] = 10;
-  p[Param::kRc] = 300;
-  p[Param::kRa] = 300;
-  p[Param::kPs] = p[Param::kPc] = p[Param::kPa] = 1;
-  const LabelledDataset d = SimulateConfiguration(spec, p, 5);
+  const LabelledDataset d = SimulateConfiguration(spec, testing::School(), 5);
   ASSERT_EQ(d.windows.size(), 2u);
   for (const WindowRecord& w : d.windows) {
     EXPECT_EQ(w.label, Rater(spec.rater).Structured(w.measures) ? 1 : 0);
   }
   EXPECT_EQ(d.rows(), 2 * 10 * 50);
+  ASSERT_EQ(d.agent_labels.size(), static_cast<size_t>(d.rows()));
+  // Under the local rater a window is structured when on average half its agents flock.
+  for (size_t w = 0; w < d.windows.size(); ++w) {
+    const auto per_window = static_cast<size_t>(d.rows_per_window());
+    double flocking = 0;
+    for (size_t r = 0; r < per_window; ++r) flocking += d.agent_labels[w * per_window + r];
+    EXPECT_NEAR(flocking / static_cast<double>(per_window), d.windows[w].measures.flocking_share, 1e-12);
+  }
 }
 
 TEST(DatasetGenerator, RejectsBadSpecs) {

@@ -5,6 +5,7 @@
 #include "engine/recognition/evaluation.h"
 #include "engine/recognition/knowledge_base.h"
 #include "engine/recognition/window_scoring.h"
+#include "tests/unit/test_params.h"
 
 namespace comot {
 namespace {
@@ -83,17 +84,7 @@ TEST_F(KnowledgeBaseTest, RejectsEditedOrForeignFiles) {
 }
 
 TEST_F(KnowledgeBaseTest, WindowScoresAgreeWithTheClassifier) {
-  SwarmParams p;
-  p[Param::kWs] = 0.2;
-  p[Param::kWa] = 1.0;
-  p[Param::kWc] = 0.1;
-  p[Param::kVmax] = 4;
-  p[Param::kVmin] = 2;
-  p[Param::kRs] = 15;
-  p[Param::kRc] = 300;
-  p[Param::kRa] = 300;
-  p[Param::kPs] = p[Param::kPc] = p[Param::kPa] = 1;
-  BoidSimulator a({}, p, 3), b({}, p, 3);
+  BoidSimulator a({}, testing::School(), 3), b({}, testing::School(), 3);
   Rater rater{RaterConfig{}};
   const WindowScore score = ScoreWindow(a, *kb_, rater, 10);
   std::vector<double> features;
