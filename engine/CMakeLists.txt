@@ -9,6 +9,9 @@ add_library(comot_engine STATIC
   platform/presets.cc
   platform/swarm_params.cc
   recognition/cart.cc
+  rl/adam.cc
+  rl/mlp.cc
+  rl/ppo.cc
   recognition/dataset_generator.cc
   recognition/decision_tree.cc
   recognition/evaluation.cc
@@ -17,7 +20,10 @@ add_library(comot_engine STATIC
   recognition/rater.cc
   recognition/uci_csv.cc
   recognition/window_scoring.cc
+  tuning/evaluator.cc
+  tuning/tuner.cc
+  tuning/tuner_evaluation.cc
 )
 target_include_directories(comot_engine PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(comot_engine PUBLIC nlohmann_json::nlohmann_json Threads::Threads)
+target_link_libraries(comot_engine PUBLIC nlohmann_json::nlohmann_json Eigen3::Eigen Threads::Threads)
 comot_warnings(comot_engine)
