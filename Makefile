@@ -6,7 +6,7 @@ DEBIAN_PACKAGES := cmake make g++ pkg-config libeigen3-dev nlohmann-json3-dev li
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 COMOTCTL := $(BUILD_DIR)/clients/comotctl/comotctl
 
-.PHONY: deps build run test bench knowledge-base clean
+.PHONY: deps build run test bench knowledge-base policy comot-report clean
 
 deps:
 	@missing=$$(for p in $(DEBIAN_PACKAGES); do \
@@ -35,6 +35,16 @@ bench: build
 knowledge-base: build
 	$(COMOTCTL) kb train --out data/knowledge_base.json
 	$(MAKE) build
+
+# Trains the shipped CoMoT policy (2000 episodes, seed 1; about 2 minutes on 2 cores) and its
+# learning curve, then rebuilds so the binaries embed it.
+policy: build
+	$(COMOTCTL) policy train --out data/comot_policy.json
+	$(MAKE) build
+
+# Evaluates untuned, random search, hill-climbing and CoMoT on 200 held-out starts: docs/comot.md.
+comot-report: build
+	$(COMOTCTL) policy evaluate --report docs/comot.md
 
 clean:
 	rm -rf $(BUILD_DIR)

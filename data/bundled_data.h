@@ -8,5 +8,6 @@ namespace comot::embedded {
 
 std::string_view PresetsJson();
 std::string_view KnowledgeBaseJson();
+std::string_view PolicyJson();
 
 }  // namespace comot::embedded

@@ -12,6 +12,7 @@ add_library(comot_engine STATIC
   rl/adam.cc
   rl/mlp.cc
   rl/ppo.cc
+  rl/ppo_checkpoint.cc
   recognition/dataset_generator.cc
   recognition/decision_tree.cc
   recognition/evaluation.cc
@@ -20,9 +21,11 @@ add_library(comot_engine STATIC
   recognition/rater.cc
   recognition/uci_csv.cc
   recognition/window_scoring.cc
+  tuning/comot_policy.cc
   tuning/evaluator.cc
   tuning/tuner.cc
   tuning/tuner_evaluation.cc
+  tuning/tuning_environment.cc
 )
 target_include_directories(comot_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(comot_engine PUBLIC nlohmann_json::nlohmann_json Eigen3::Eigen Threads::Threads)

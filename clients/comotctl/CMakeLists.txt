@@ -3,7 +3,9 @@ add_executable(comotctl
   cli_support.cc
   dataset_command.cc
   knowledge_base_command.cc
+  policy_command.cc
   simulate_command.cc
+  svg_chart.cc
 )
 target_link_libraries(comotctl PRIVATE comot_engine comot_bundled_data CLI11::CLI11)
 comot_warnings(comotctl)

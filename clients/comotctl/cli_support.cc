@@ -51,6 +51,15 @@ KnowledgeBase LoadKnowledgeBase(const std::string& path) {
   return Require(KnowledgeBase::FromJson(bundled), "bundled knowledge base");
 }
 
+ComotPolicy LoadPolicy(const std::string& path, const KnowledgeBase& kb) {
+  if (!path.empty()) return Require(ComotPolicy::FromJson(ReadFile(path), kb, BoidPlatform()), path);
+  const std::string_view bundled = embedded::PolicyJson();
+  if (bundled.empty()) {
+    throw CommandError("this build has no bundled policy: run `make policy` and rebuild, or pass --policy FILE");
+  }
+  return Require(ComotPolicy::FromJson(bundled, kb, BoidPlatform()), "bundled policy");
+}
+
 const std::vector<Preset>& BundledPresets() {
   static const std::vector<Preset> presets =
       Require(ParsePresets(embedded::PresetsJson()), "bundled presets");

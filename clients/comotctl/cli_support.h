@@ -13,6 +13,7 @@
 #include "engine/common/status.h"
 #include "engine/platform/presets.h"
 #include "engine/recognition/knowledge_base.h"
+#include "engine/tuning/comot_policy.h"
 
 namespace comot::cli {
 
@@ -41,6 +42,8 @@ void WriteFile(const std::string& path, const std::string& contents);
 // The knowledge base at `path`, or the bundled one when `path` is empty.
 KnowledgeBase LoadKnowledgeBase(const std::string& path);
 const std::vector<Preset>& BundledPresets();
+// The policy at `path`, or the bundled one when `path` is empty; checked against `kb`.
+ComotPolicy LoadPolicy(const std::string& path, const KnowledgeBase& kb);
 
 // Configuration from a preset name and/or "Name=value,..." assignments (applied over the preset).
 SwarmParams ResolveParams(const std::string& platform, const std::string& preset,

@@ -31,5 +31,6 @@ GeneratedDataset GenerateWithProgress(const DatasetSpec& spec);
 void AddDatasetCommands(CLI::App& app, const GlobalOptions& global);
 void AddKnowledgeBaseCommands(CLI::App& app, const GlobalOptions& global);
 void AddSimulateCommands(CLI::App& app, const GlobalOptions& global);
+void AddPolicyCommands(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace comot::cli

@@ -1,4 +1,4 @@
-// comotctl: the command line of comot — data sets, knowledge bases, simulation.
+// comotctl: the command line of comot — data sets, knowledge bases, simulation, tuning.
 #include <iostream>
 
 #include "clients/comotctl/cli_support.h"
@@ -12,6 +12,7 @@ int main(int argc, char** argv) {
   comot::cli::AddDatasetCommands(app, global);
   comot::cli::AddKnowledgeBaseCommands(app, global);
   comot::cli::AddSimulateCommands(app, global);
+  comot::cli::AddPolicyCommands(app, global);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

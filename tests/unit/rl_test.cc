@@ -5,6 +5,7 @@
 #include "engine/rl/adam.h"
 #include "engine/rl/mlp.h"
 #include "engine/rl/ppo.h"
+#include "engine/rl/ppo_checkpoint.h"
 
 namespace comot {
 namespace {
@@ -142,6 +143,31 @@ TEST(Ppo, SameSeedSamePolicyForAnyThreadCount) {
   b.Train([] { return std::make_unique<PointToTarget>(); }, 32);
   EXPECT_EQ(a.policy().mean().Flatten(), b.policy().mean().Flatten());
   EXPECT_EQ(a.policy().log_std(), b.policy().log_std());
+}
+
+TEST(Ppo, ResumingFromACheckpointContinuesTheSameRun) {
+  PpoOptions options;
+  options.episodes_per_update = 8;
+  options.hidden = {16};
+  PpoLearner straight(2, 1, options, 5);
+  straight.Train([] { return std::make_unique<PointToTarget>(); }, 48);
+
+  PpoLearner first(2, 1, options, 5);
+  first.Train([] { return std::make_unique<PointToTarget>(); }, 24);
+  const std::string saved = SaveCheckpoint(first).dump();
+  PpoLearner resumed(2, 1, options, 5);
+  ASSERT_TRUE(LoadCheckpoint(nlohmann::json::parse(saved), resumed).ok());
+  EXPECT_EQ(resumed.episodes_done(), 24);
+  resumed.Train([] { return std::make_unique<PointToTarget>(); }, 48);
+  EXPECT_EQ(resumed.policy().mean().Flatten(), straight.policy().mean().Flatten());
+  EXPECT_EQ(resumed.value().Flatten(), straight.value().Flatten());
+
+  PpoOptions wider = options;
+  wider.hidden = {32};
+  PpoLearner other(2, 1, wider, 5);
+  EXPECT_EQ(LoadCheckpoint(nlohmann::json::parse(saved), other).message(),
+            "checkpoint: network shapes differ from this learner's");
+  EXPECT_FALSE(LoadCheckpoint(nlohmann::json::object(), other).ok());
 }
 
 TEST(Ppo, GaussianLogProbMatchesTheDensity) {

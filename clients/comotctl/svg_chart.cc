@@ -1,0 +1,124 @@
+#include "clients/comotctl/svg_chart.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace comot::cli {
+namespace {
+
+constexpr double kWidth = 720, kHeight = 420;
+constexpr double kLeft = 70, kRight = 20, kTop = 40, kBottom = 60;
+
+std::string Number(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6g", v);
+  return buffer;
+}
+
+std::string Escape(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '<') out += "&lt;";
+    else if (c == '>') out += "&gt;";
+    else if (c == '&') out += "&amp;";
+    else out += c;
+  }
+  return out;
+}
+
+std::string Text(double x, double y, const std::string& text, const std::string& extra = "") {
+  return "<text x=\"" + Number(x) + "\" y=\"" + Number(y) + "\" " + extra + ">" + Escape(text) + "</text>\n";
+}
+
+// Round tick step giving about `count` ticks over [lo, hi].
+double TickStep(double lo, double hi, int count) {
+  const double raw = (hi - lo) / count;
+  const double magnitude = std::pow(10.0, std::floor(std::log10(raw)));
+  for (double m : {1.0, 2.0, 5.0, 10.0}) {
+    if (raw <= m * magnitude) return m * magnitude;
+  }
+  return 10.0 * magnitude;
+}
+
+std::string Header(const std::string& title) {
+  return "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + Number(kWidth) + "\" height=\"" + Number(kHeight) +
+         "\" font-family=\"sans-serif\" font-size=\"13\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n" +
+         Text(kWidth / 2, 24, title, "text-anchor=\"middle\" font-size=\"16\" font-weight=\"bold\"");
+}
+
+// Axes with ticks for [x0, x1] × [y0, y1]; returns the SVG and fills the mapping functions' ranges.
+std::string Axes(double x0, double x1, double y0, double y1, const std::string& x_label, const std::string& y_label,
+                 bool x_ticks) {
+  const double plot_w = kWidth - kLeft - kRight, plot_h = kHeight - kTop - kBottom;
+  std::string svg = "<rect x=\"" + Number(kLeft) + "\" y=\"" + Number(kTop) + "\" width=\"" + Number(plot_w) +
+                    "\" height=\"" + Number(plot_h) + "\" fill=\"none\" stroke=\"#333\"/>\n";
+  const double ystep = TickStep(y0, y1, 6);
+  for (double v = std::ceil(y0 / ystep) * ystep; v <= y1 + 1e-9; v += ystep) {
+    const double py = kTop + plot_h * (1.0 - (v - y0) / (y1 - y0));
+    svg += "<line x1=\"" + Number(kLeft) + "\" x2=\"" + Number(kLeft + plot_w) + "\" y1=\"" + Number(py) + "\" y2=\"" +
+           Number(py) + "\" stroke=\"#ddd\"/>\n";
+    svg += Text(kLeft - 6, py + 4, Number(v), "text-anchor=\"end\"");
+  }
+  if (x_ticks) {
+    const double xstep = TickStep(x0, x1, 8);
+    for (double v = std::ceil(x0 / xstep) * xstep; v <= x1 + 1e-9; v += xstep) {
+      const double px = kLeft + plot_w * (v - x0) / (x1 - x0);
+      svg += Text(px, kTop + plot_h + 18, Number(v), "text-anchor=\"middle\"");
+    }
+  }
+  svg += Text(kLeft + plot_w / 2, kHeight - 14, x_label, "text-anchor=\"middle\"");
+  svg += Text(16, kTop + plot_h / 2, y_label,
+              "text-anchor=\"middle\" transform=\"rotate(-90 16 " + Number(kTop + plot_h / 2) + ")\"");
+  return svg;
+}
+
+}  // namespace
+
+std::string LineChart(const std::string& title, const std::string& x_label, const std::string& y_label,
+                      const std::vector<Series>& series) {
+  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  for (const Series& s : series) {
+    for (double v : s.x) x0 = std::min(x0, v), x1 = std::max(x1, v);
+    for (double v : s.y) y0 = std::min(y0, v), y1 = std::max(y1, v);
+  }
+  if (x0 >= x1) x1 = x0 + 1;
+  if (y0 >= y1) y1 = y0 + 1;
+  const double pad = 0.05 * (y1 - y0);
+  y0 -= pad;
+  y1 += pad;
+  const double plot_w = kWidth - kLeft - kRight, plot_h = kHeight - kTop - kBottom;
+  std::string svg = Header(title) + Axes(x0, x1, y0, y1, x_label, y_label, true);
+  double legend_y = kTop + 16;
+  for (const Series& s : series) {
+    std::string points;
+    for (size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+      points += Number(kLeft + plot_w * (s.x[i] - x0) / (x1 - x0)) + "," +
+                Number(kTop + plot_h * (1.0 - (s.y[i] - y0) / (y1 - y0))) + " ";
+    }
+    svg += "<polyline fill=\"none\" stroke=\"" + s.colour + "\" stroke-width=\"1.5\" points=\"" + points + "\"/>\n";
+    svg += "<line x1=\"" + Number(kLeft + 12) + "\" x2=\"" + Number(kLeft + 36) + "\" y1=\"" + Number(legend_y - 4) +
+           "\" y2=\"" + Number(legend_y - 4) + "\" stroke=\"" + s.colour + "\" stroke-width=\"3\"/>\n";
+    svg += Text(kLeft + 42, legend_y, s.name);
+    legend_y += 18;
+  }
+  return svg + "</svg>\n";
+}
+
+std::string BarChart(const std::string& title, const std::string& y_label, const std::vector<Bar>& bars,
+                     double max_value) {
+  const double plot_w = kWidth - kLeft - kRight, plot_h = kHeight - kTop - kBottom;
+  std::string svg = Header(title) + Axes(0, 1, 0, max_value, "", y_label, false);
+  const double slot = plot_w / std::max<double>(1.0, static_cast<double>(bars.size()));
+  for (size_t i = 0; i < bars.size(); ++i) {
+    const double h = plot_h * std::clamp(bars[i].value / max_value, 0.0, 1.0);
+    const double x = kLeft + slot * static_cast<double>(i) + slot * 0.2;
+    svg += "<rect x=\"" + Number(x) + "\" y=\"" + Number(kTop + plot_h - h) + "\" width=\"" + Number(slot * 0.6) +
+           "\" height=\"" + Number(h) + "\" fill=\"" + (i + 1 == bars.size() ? "#2b7bba" : "#9bb7d4") + "\"/>\n";
+    svg += Text(x + slot * 0.3, kTop + plot_h - h - 6, bars[i].caption, "text-anchor=\"middle\"");
+    svg += Text(x + slot * 0.3, kTop + plot_h + 18, bars[i].label, "text-anchor=\"middle\"");
+  }
+  return svg + "</svg>\n";
+}
+
+}  // namespace comot::cli
