@@ -10,3 +10,7 @@ comot_benchmark(classifier_bench)
 add_executable(knowledge_base_bench knowledge_base_bench.cc)
 target_link_libraries(knowledge_base_bench PRIVATE comot_engine)
 comot_warnings(knowledge_base_bench)
+
+add_executable(tuning_bench tuning_bench.cc)
+target_link_libraries(tuning_bench PRIVATE comot_engine comot_bundled_data)
+comot_warnings(tuning_bench)

@@ -16,6 +16,8 @@ comot_unit_test(dataset_generator_test)
 comot_unit_test(decision_tree_test)
 comot_unit_test(knowledge_base_test)
 comot_unit_test(rl_test)
+comot_unit_test(tuning_test)
+target_link_libraries(tuning_test PRIVATE comot_bundled_data)
 
 add_test(NAME comotctl_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/comotctl_test.sh $<TARGET_FILE:comotctl>)
 set_tests_properties(comotctl_cli PROPERTIES TIMEOUT 300)

@@ -48,5 +48,17 @@ echo '{"format": "comot.knowledge_base.v1"' >"$work/bad.json"
 expect "kb corrupt" 1 "not valid JSON" -- "$ctl" kb rules --kb "$work/bad.json"
 expect "demo" 0 "school .*collective" -- "$ctl" demo
 
+expect "tune comot" 0 "comot tuned in .* ms \(10 windows\)" -- "$ctl" tune --preset drift --windows 20
+expect "tune baseline json" 0 '"tuner": "hill_climb"' -- "$ctl" --json tune --preset murmur --tuner hill_climb --budget 3 --windows 5
+expect "tune bad budget" 105 "budget" -- "$ctl" tune --preset drift --budget 0
+expect "policy evaluate" 0 "^comot " -- "$ctl" policy evaluate --starts 4 --report "$work/report/comot.md"
+[[ -s "$work/report/figures/comot_success.svg" ]] && echo "ok   report figure" || { echo "FAIL report figure"; failures=$((failures + 1)); }
+expect "policy train" 0 "PPO, 32 episodes" -- "$ctl" policy train --episodes 32 --seed 4 --out "$work/p.json" --checkpoint "$work/ck.json" --checkpoint-every 16
+expect "policy resume" 0 "PPO, 48 episodes" -- "$ctl" policy train --episodes 48 --seed 4 --out "$work/p48.json" --resume "$work/ck.json"
+expect "resume other seed" 1 "checkpoint of another run" -- "$ctl" policy train --episodes 48 --seed 5 --out "$work/x.json" --resume "$work/ck.json"
+expect "policy other kb" 1 "trained on knowledge base" -- "$ctl" tune --preset drift --policy "$work/p.json" --kb "$work/kb.json"
+echo '{"format": "comot.policy.v1"}' >"$work/bad_policy.json"
+expect "policy corrupt" 1 "missing field" -- "$ctl" tune --preset drift --policy "$work/bad_policy.json"
+
 if [[ $failures -ne 0 ]]; then echo "$failures comotctl checks failed"; exit 1; fi
 echo "all comotctl checks passed"
