@@ -1,5 +1,6 @@
 # The science: pure C++ with no I/O, no gRPC, no SQLite.
 add_library(comot_engine STATIC
+  boids/boid_rule.cc
   boids/boid_simulator.cc
   features/feature_view.cc
   features/neighbour_grid.cc

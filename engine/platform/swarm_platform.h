@@ -1,0 +1,38 @@
+// SwarmPlatform: a swarm that can be told a configuration and run for a number of control ticks —
+// boids, a simulated robot swarm, or (later) real robots behind a gateway. Transfer experiments and
+// gateways run the same code over this interface (the ARGoS idea: robots and physics engines as
+// plugins behind one interface).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "engine/features/temporal_features.h"
+#include "engine/platform/platform_description.h"
+
+namespace comot {
+
+// One control tick of the whole swarm, in platform units: positions, velocities and headings
+// (radians, counter-clockwise from +x) as the robots report them, and the time since the run began.
+struct TrajectoryFrame {
+  double seconds = 0.0;
+  SwarmFrame swarm;
+  std::vector<double> heading;
+};
+
+struct Trajectory {
+  std::vector<TrajectoryFrame> frames;
+};
+
+class SwarmPlatform {
+ public:
+  virtual ~SwarmPlatform() = default;
+  virtual const PlatformDescription& description() const = 0;
+  // Places the robots anew; everything random afterwards derives from `seed`.
+  virtual void Reset(uint64_t seed) = 0;
+  // Applies `params` (within the description's bounds) and continues the running swarm for `ticks`
+  // control ticks, returning the state after each tick.
+  virtual Trajectory Run(const SwarmParams& params, int ticks) = 0;
+};
+
+}  // namespace comot
