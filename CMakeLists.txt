@@ -20,17 +20,24 @@ find_package(CLI11 REQUIRED)
 
 include(cmake/comot_targets.cmake)
 
-add_subdirectory(engine)
-add_subdirectory(data)
-add_subdirectory(clients)
-
+# Test and benchmark packages are found first so every subdirectory can define its own targets.
 if(COMOT_BUILD_TESTS)
   enable_testing()
   find_package(GTest REQUIRED)
-  add_subdirectory(tests)
+  include(GoogleTest)
 endif()
-
 if(COMOT_BUILD_BENCH)
   find_package(benchmark REQUIRED)
+endif()
+
+add_subdirectory(engine)
+add_subdirectory(data)
+add_subdirectory(robot_gateways/sphero)
+add_subdirectory(clients)
+
+if(COMOT_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(COMOT_BUILD_BENCH)
   add_subdirectory(bench)
 endif()

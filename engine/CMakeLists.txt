@@ -2,6 +2,8 @@
 add_library(comot_engine STATIC
   boids/boid_rule.cc
   boids/boid_simulator.cc
+  boids/boid_swarm_platform.cc
+  coverage/coverage.cc
   features/feature_view.cc
   features/neighbour_grid.cc
   features/temporal_features.cc

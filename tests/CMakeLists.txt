@@ -1,5 +1,3 @@
-include(GoogleTest)
-
 function(comot_unit_test name)
   add_executable(${name} unit/${name}.cc)
   target_link_libraries(${name} PRIVATE comot_engine GTest::gtest_main GTest::gmock)
@@ -18,6 +16,9 @@ comot_unit_test(knowledge_base_test)
 comot_unit_test(rl_test)
 comot_unit_test(tuning_test)
 target_link_libraries(tuning_test PRIVATE comot_bundled_data)
+comot_unit_test(sphero_sim_test)
+target_link_libraries(sphero_sim_test PRIVATE comot_sphero comot_bundled_data)
+comot_unit_test(coverage_test)
 
 add_test(NAME comotctl_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/comotctl_test.sh $<TARGET_FILE:comotctl>)
 set_tests_properties(comotctl_cli PROPERTIES TIMEOUT 300)

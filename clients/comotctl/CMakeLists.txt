@@ -3,9 +3,10 @@ add_executable(comotctl
   cli_support.cc
   dataset_command.cc
   knowledge_base_command.cc
+  platform_command.cc
   policy_command.cc
   simulate_command.cc
   svg_chart.cc
 )
-target_link_libraries(comotctl PRIVATE comot_engine comot_bundled_data CLI11::CLI11)
+target_link_libraries(comotctl PRIVATE comot_engine comot_sphero comot_bundled_data CLI11::CLI11)
 comot_warnings(comotctl)

@@ -32,5 +32,6 @@ void AddDatasetCommands(CLI::App& app, const GlobalOptions& global);
 void AddKnowledgeBaseCommands(CLI::App& app, const GlobalOptions& global);
 void AddSimulateCommands(CLI::App& app, const GlobalOptions& global);
 void AddPolicyCommands(CLI::App& app, const GlobalOptions& global);
+void AddPlatformCommands(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace comot::cli

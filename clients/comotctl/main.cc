@@ -13,6 +13,7 @@ int main(int argc, char** argv) {
   comot::cli::AddKnowledgeBaseCommands(app, global);
   comot::cli::AddSimulateCommands(app, global);
   comot::cli::AddPolicyCommands(app, global);
+  comot::cli::AddPlatformCommands(app, global);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

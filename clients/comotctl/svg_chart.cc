@@ -121,4 +121,41 @@ std::string BarChart(const std::string& title, const std::string& y_label, const
   return svg + "</svg>\n";
 }
 
+std::string TrajectoryChart(const std::string& title, const std::string& unit, double width, double height,
+                            const std::vector<Path>& paths) {
+  // A square-ish canvas with the arena to scale and a little room around it for overshoots.
+  const double side = 520, margin = 50, pad = 0.08;
+  const double span = std::max(width, height) * (1 + 2 * pad);
+  const double scale = side / span;
+  auto px = [&](double x) { return margin + (x + pad * std::max(width, height)) * scale; };
+  auto py = [&](double y) { return margin + side - (y + pad * std::max(width, height)) * scale; };
+  std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + Number(side + 2 * margin + 140) +
+                    "\" height=\"" + Number(side + 2 * margin) +
+                    "\" font-family=\"sans-serif\" font-size=\"13\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n" +
+                    Text((side + 2 * margin) / 2, 26, title, "text-anchor=\"middle\" font-size=\"16\" font-weight=\"bold\"");
+  svg += "<rect x=\"" + Number(px(0)) + "\" y=\"" + Number(py(height)) + "\" width=\"" + Number(width * scale) +
+         "\" height=\"" + Number(height * scale) + "\" fill=\"#f7f7f7\" stroke=\"#333\" stroke-width=\"2\"/>\n";
+  svg += Text(px(width / 2), py(0) + 20, Number(width) + " " + unit, "text-anchor=\"middle\"");
+  svg += Text(px(0) - 8, py(height / 2), Number(height) + " " + unit,
+              "text-anchor=\"middle\" transform=\"rotate(-90 " + Number(px(0) - 8) + " " + Number(py(height / 2)) + ")\"");
+  double legend_y = margin + 10;
+  for (const Path& path : paths) {
+    std::string points;
+    for (size_t i = 0; i < path.x.size() && i < path.y.size(); ++i) points += Number(px(path.x[i])) + "," + Number(py(path.y[i])) + " ";
+    svg += "<polyline fill=\"none\" stroke=\"" + path.colour + "\" stroke-width=\"1.2\" stroke-opacity=\"0.85\" points=\"" + points + "\"/>\n";
+    if (!path.x.empty()) {
+      svg += "<circle cx=\"" + Number(px(path.x.front())) + "\" cy=\"" + Number(py(path.y.front())) + "\" r=\"4\" fill=\"" + path.colour + "\"/>\n";
+      const double ex = px(path.x.back()), ey = py(path.y.back());
+      svg += "<polygon points=\"" + Number(ex) + "," + Number(ey - 6) + " " + Number(ex - 5) + "," + Number(ey + 4) + " " +
+             Number(ex + 5) + "," + Number(ey + 4) + "\" fill=\"" + path.colour + "\" stroke=\"black\" stroke-width=\"0.5\"/>\n";
+    }
+    svg += "<line x1=\"" + Number(side + 2 * margin - 20) + "\" x2=\"" + Number(side + 2 * margin) + "\" y1=\"" + Number(legend_y - 4) +
+           "\" y2=\"" + Number(legend_y - 4) + "\" stroke=\"" + path.colour + "\" stroke-width=\"3\"/>\n";
+    svg += Text(side + 2 * margin + 6, legend_y, path.name);
+    legend_y += 18;
+  }
+  svg += Text(side + 2 * margin - 20, legend_y + 10, "dot: start, triangle: end");
+  return svg + "</svg>\n";
+}
+
 }  // namespace comot::cli

@@ -28,4 +28,15 @@ struct Bar {
 std::string BarChart(const std::string& title, const std::string& y_label, const std::vector<Bar>& bars,
                      double max_value);
 
+struct Path {
+  std::string name;
+  std::string colour;
+  std::vector<double> x, y;
+};
+
+// Paths in an arena [0, width] × [0, height] drawn to scale, each with a start dot and an end
+// triangle (like the paper's Fig. 11).
+std::string TrajectoryChart(const std::string& title, const std::string& unit, double width, double height,
+                            const std::vector<Path>& paths);
+
 }  // namespace comot::cli

@@ -1,0 +1,119 @@
+#include "robot_gateways/sphero/sphero_swarm.h"
+
+#include <cmath>
+#include <numbers>
+
+#include "engine/boids/boid_rule.h"
+
+namespace comot {
+namespace {
+
+constexpr double kDegrees = 180.0 / std::numbers::pi;
+
+double Wrap360(double degrees) {
+  const double wrapped = std::fmod(degrees, 360.0);
+  return wrapped < 0.0 ? wrapped + 360.0 : wrapped;
+}
+
+}  // namespace
+
+PlatformDescription SpheroPlatform() {
+  PlatformDescription sphero;
+  sphero.name = "spherobolt";
+  sphero.agent_count = 3;
+  sphero.arena_width = 200.0;
+  sphero.arena_height = 200.0;
+  sphero.tick_seconds = 0.25;
+  sphero.length_unit = "cm";
+  sphero.speed_unit = "sphero speed unit (0-255)";
+  auto set = [&](Param p, double lo, double hi) { sphero.bounds[static_cast<int>(p)] = {lo, hi}; };
+  set(Param::kWs, 0.0, 2.0);
+  set(Param::kWa, 0.0, 2.0);
+  set(Param::kWc, 0.0, 2.0);
+  set(Param::kVmax, 20.0, 255.0);
+  set(Param::kVmin, 0.0, 255.0);
+  set(Param::kRs, 5.0, 100.0);
+  set(Param::kRc, 10.0, 200.0);
+  set(Param::kRa, 10.0, 200.0);
+  set(Param::kPs, 0.0, 1.0);
+  set(Param::kPc, 0.0, 1.0);
+  set(Param::kPa, 0.0, 1.0);
+  return sphero;
+}
+
+SpheroSwarm::SpheroSwarm(SpheroSwarmOptions options) : description_(SpheroPlatform()), options_(options) {
+  Reset(1);
+}
+
+void SpheroSwarm::Reset(uint64_t seed) {
+  rng_ = Rng(seed);
+  robots_.clear();
+  offset_x_.clear();
+  offset_y_.clear();
+  const double width = description_.arena_width / 100.0, height = description_.arena_height / 100.0;
+  while (static_cast<int>(robots_.size()) < description_.agent_count) {
+    const double x = rng_.Uniform(0.3, width - 0.3), y = rng_.Uniform(0.3, height - 0.3);
+    bool clear = true;
+    for (size_t j = 0; j < robots_.size(); ++j) clear = clear && std::hypot(x - offset_x_[j], y - offset_y_[j]) > 0.3;
+    if (!clear) continue;
+    robots_.emplace_back(x, y, rng_.Uniform(0.0, 360.0), options_.robot, rng_.Next());
+    robots_.back().ResetLocator();
+    offset_x_.push_back(x);
+    offset_y_.push_back(y);
+  }
+  seconds_ = 0.0;
+}
+
+TrajectoryFrame SpheroSwarm::Observe() const {
+  TrajectoryFrame frame;
+  frame.seconds = seconds_;
+  frame.swarm.Resize(robots_.size());
+  frame.heading.resize(robots_.size());
+  const double speed_units = 255.0 / options_.robot.top_speed;
+  for (size_t i = 0; i < robots_.size(); ++i) {
+    const SpheroReport r = robots_[i].Report();
+    frame.swarm.x[i] = 100.0 * (offset_x_[i] + r.x);
+    frame.swarm.y[i] = 100.0 * (offset_y_[i] + r.y);
+    frame.swarm.vx[i] = speed_units * r.vx;
+    frame.swarm.vy[i] = speed_units * r.vy;
+    frame.heading[i] = (90.0 - r.yaw_degrees) / kDegrees;  // to radians counter-clockwise from +x
+  }
+  return frame;
+}
+
+double SpheroSwarm::VirtualWall(double x_cm, double y_cm, double heading_degrees) const {
+  const double ahead_x = x_cm + options_.look_ahead_cm * std::sin(heading_degrees / kDegrees);
+  const double ahead_y = y_cm + options_.look_ahead_cm * std::cos(heading_degrees / kDegrees);
+  // Reflect only a heading that points at the wall: a robot the lags carried past a wall would
+  // otherwise have its inward heading flipped back outward and run off along it.
+  const double dx = std::sin(heading_degrees / kDegrees), dy = std::cos(heading_degrees / kDegrees);
+  double heading = heading_degrees;
+  if ((ahead_x < 0.0 && dx < 0.0) || (ahead_x > description_.arena_width && dx > 0.0)) heading = -heading;
+  if ((ahead_y < 0.0 && dy < 0.0) || (ahead_y > description_.arena_height && dy > 0.0)) heading = 180.0 - heading;
+  return Wrap360(heading);
+}
+
+Trajectory SpheroSwarm::Run(const SwarmParams& params, int ticks) {
+  Trajectory trajectory;
+  const double tick = description_.tick_seconds;
+  const int substeps = std::max(1, static_cast<int>(std::lround(tick / options_.substep_seconds)));
+  for (int t = 0; t < ticks; ++t) {
+    const TrajectoryFrame now = Observe();
+    extractor_.Compute(now.swarm, RadiiOf(params), &features_);
+    for (size_t i = 0; i < robots_.size(); ++i) {
+      const Velocity v = DesiredVelocity(features_.data() + i * kRawFeatureCount, params, rng_);
+      const double speed = std::hypot(v.x, v.y);
+      const double heading = Wrap360(std::atan2(v.x, v.y) * kDegrees);
+      robots_[i].DriveWithHeading(static_cast<int>(std::lround(std::min(speed, 255.0))),
+                                  static_cast<int>(std::lround(VirtualWall(now.swarm.x[i], now.swarm.y[i], heading))) % 360);
+    }
+    for (int s = 0; s < substeps; ++s) {
+      for (SpheroBoltModel& robot : robots_) robot.Advance(tick / substeps);
+    }
+    seconds_ += tick;
+    trajectory.frames.push_back(Observe());
+  }
+  return trajectory;
+}
+
+}  // namespace comot
