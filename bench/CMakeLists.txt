@@ -6,6 +6,8 @@ endfunction()
 
 comot_benchmark(boids_bench)
 comot_benchmark(classifier_bench)
+comot_benchmark(sphero_sim_bench)
+target_link_libraries(sphero_sim_bench PRIVATE comot_sphero)
 # A plain program: data-set generation and CART training take minutes, not micro-iterations.
 add_executable(knowledge_base_bench knowledge_base_bench.cc)
 target_link_libraries(knowledge_base_bench PRIVATE comot_engine)

@@ -60,5 +60,11 @@ expect "policy other kb" 1 "trained on knowledge base" -- "$ctl" tune --preset d
 echo '{"format": "comot.policy.v1"}' >"$work/bad_policy.json"
 expect "policy corrupt" 1 "missing field" -- "$ctl" tune --preset drift --policy "$work/bad_policy.json"
 
+expect "platform list" 0 "spherobolt +3 +200 x 200 cm" -- "$ctl" platform list
+expect "platform run sphero" 0 "coverage [0-9]+ % of the 10 x 10 grid" -- "$ctl" platform run sphero SC2 --seconds 30 --out "$work/sc2"
+[[ -s "$work/sc2.svg" && $(wc -l <"$work/sc2.csv") -eq $((120 * 3 + 1)) ]] && echo "ok   sphero trajectory files" || { echo "FAIL sphero trajectory files"; failures=$((failures + 1)); }
+expect "platform unknown preset" 2 "unknown spherobolt preset 'PR1'" -- "$ctl" platform run sphero PR1
+expect "platform unknown" 2 "unknown platform 'roomba'" -- "$ctl" platform run roomba X
+
 if [[ $failures -ne 0 ]]; then echo "$failures comotctl checks failed"; exit 1; fi
 echo "all comotctl checks passed"
