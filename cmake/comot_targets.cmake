@@ -17,3 +17,13 @@ function(comot_embed_file target input symbol)
     COMMENT "Embedding ${input}")
   target_sources(${target} PRIVATE "${out}")
 endfunction()
+
+# Embeds an artefact that a fresh tree may not have yet (it is produced by a make target); without
+# it the symbol is an empty view and the commands that need it say how to make it.
+function(comot_embed_optional_file target input symbol)
+  if(NOT EXISTS ${input})
+    set(input ${CMAKE_CURRENT_BINARY_DIR}/missing_${symbol}.txt)
+    file(WRITE ${input} "")
+  endif()
+  comot_embed_file(${target} ${input} ${symbol})
+endfunction()

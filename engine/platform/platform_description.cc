@@ -29,18 +29,8 @@ PlatformDescription BoidPlatform() {
   boids.tick_seconds = 0.0;
   boids.length_unit = "boid";
   boids.speed_unit = "boid/tick";
-  auto set = [&](Param p, double lo, double hi) { boids.bounds[static_cast<int>(p)] = {lo, hi}; };
-  set(Param::kWs, 0.0, 1.0);
-  set(Param::kWa, 0.0, 1.0);
-  set(Param::kWc, 0.0, 0.2);
-  set(Param::kVmax, 0.5, 6.0);
-  set(Param::kVmin, 0.0, 6.0);
-  set(Param::kRs, 5.0, 100.0);
-  set(Param::kRc, 20.0, 500.0);
-  set(Param::kRa, 20.0, 500.0);
-  set(Param::kPs, 0.0, 1.0);
-  set(Param::kPc, 0.0, 1.0);
-  set(Param::kPa, 0.0, 1.0);
+  //               Ws      Wa      Wc        Vmax      Vmin    Rs         Rc          Ra          Ps      Pc      Pa
+  boids.bounds = {{{0, 1}, {0, 1}, {0, 0.2}, {0.5, 6}, {0, 6}, {5, 100}, {20, 500}, {20, 500}, {0, 1}, {0, 1}, {0, 1}}};
   return boids;
 }
 

@@ -20,26 +20,23 @@ Mlp::Mlp(std::vector<int> layer_sizes, Rng& rng, double output_gain) : sizes_(st
   }
 }
 
+Eigen::MatrixXd Mlp::Layer(size_t l, const Eigen::MatrixXd& input) const {
+  Eigen::MatrixXd z = weights_[l] * input;
+  z.colwise() += biases_[l].col(0);
+  if (l + 1 < weights_.size()) z = z.array().tanh();
+  return z;
+}
+
 const Eigen::MatrixXd& Mlp::Forward(const Eigen::MatrixXd& x) {
   activations_.resize(weights_.size() + 1);
   activations_[0] = x;
-  for (size_t l = 0; l < weights_.size(); ++l) {
-    Eigen::MatrixXd z = weights_[l] * activations_[l];
-    z.colwise() += biases_[l].col(0);
-    if (l + 1 < weights_.size()) z = z.array().tanh();
-    activations_[l + 1] = std::move(z);
-  }
+  for (size_t l = 0; l < weights_.size(); ++l) activations_[l + 1] = Layer(l, activations_[l]);
   return activations_.back();
 }
 
 Eigen::MatrixXd Mlp::Predict(const Eigen::MatrixXd& x) const {
   Eigen::MatrixXd a = x;
-  for (size_t l = 0; l < weights_.size(); ++l) {
-    Eigen::MatrixXd z = weights_[l] * a;
-    z.colwise() += biases_[l].col(0);
-    if (l + 1 < weights_.size()) z = z.array().tanh();
-    a = std::move(z);
-  }
+  for (size_t l = 0; l < weights_.size(); ++l) a = Layer(l, a);
   return a;
 }
 

@@ -43,6 +43,9 @@ class Mlp {
   size_t parameter_count() const;
 
  private:
+  // Layer l applied to its input: affine, then tanh on hidden layers.
+  Eigen::MatrixXd Layer(size_t l, const Eigen::MatrixXd& input) const;
+
   std::vector<int> sizes_;
   std::vector<Eigen::MatrixXd> weights_, biases_;
   std::vector<Eigen::MatrixXd> weight_grads_, bias_grads_;

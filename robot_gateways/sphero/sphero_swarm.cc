@@ -26,18 +26,8 @@ PlatformDescription SpheroPlatform() {
   sphero.tick_seconds = 0.25;
   sphero.length_unit = "cm";
   sphero.speed_unit = "sphero speed unit (0-255)";
-  auto set = [&](Param p, double lo, double hi) { sphero.bounds[static_cast<int>(p)] = {lo, hi}; };
-  set(Param::kWs, 0.0, 2.0);
-  set(Param::kWa, 0.0, 2.0);
-  set(Param::kWc, 0.0, 2.0);
-  set(Param::kVmax, 20.0, 255.0);
-  set(Param::kVmin, 0.0, 255.0);
-  set(Param::kRs, 5.0, 100.0);
-  set(Param::kRc, 10.0, 200.0);
-  set(Param::kRa, 10.0, 200.0);
-  set(Param::kPs, 0.0, 1.0);
-  set(Param::kPc, 0.0, 1.0);
-  set(Param::kPa, 0.0, 1.0);
+  //                Ws      Wa      Wc      Vmax         Vmin      Rs         Rc          Ra          Ps      Pc      Pa
+  sphero.bounds = {{{0, 2}, {0, 2}, {0, 2}, {20, 255}, {0, 255}, {5, 100}, {10, 200}, {10, 200}, {0, 1}, {0, 1}, {0, 1}}};
   return sphero;
 }
 
