@@ -2,7 +2,7 @@
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 DEBIAN_PACKAGES := cmake make g++ pkg-config libeigen3-dev nlohmann-json3-dev libcli11-dev \
-                   libgtest-dev libgmock-dev libbenchmark-dev
+                   libgtest-dev libgmock-dev libbenchmark-dev libbullet-dev
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 COMOTCTL := $(BUILD_DIR)/clients/comotctl/comotctl
 

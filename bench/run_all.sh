@@ -5,5 +5,6 @@ build=${1:-build}
 "$build/bench/boids_bench" --benchmark_counters_tabular=true
 "$build/bench/classifier_bench"
 "$build/bench/sphero_sim_bench"
+"$build/robot_gateways/pioneer_sim/pioneer_sim_bench"
 "$build/bench/tuning_bench"
 "$build/bench/knowledge_base_bench"

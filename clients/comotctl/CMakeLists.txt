@@ -10,3 +10,7 @@ add_executable(comotctl
 )
 target_link_libraries(comotctl PRIVATE comot_engine comot_sphero comot_bundled_data CLI11::CLI11)
 comot_warnings(comotctl)
+if(COMOT_BUILD_GATEWAYS)
+  target_link_libraries(comotctl PRIVATE comot_pioneer_sim)
+  target_compile_definitions(comotctl PRIVATE COMOT_WITH_PIONEER)
+endif()

@@ -9,12 +9,21 @@
 #include "engine/boids/boid_swarm_platform.h"
 #include "engine/coverage/coverage.h"
 #include "robot_gateways/sphero/sphero_swarm.h"
+#ifdef COMOT_WITH_PIONEER
+#include "robot_gateways/pioneer_sim/pioneer_swarm.h"
+#endif
 
 namespace comot::cli {
 namespace {
 
 constexpr const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
                                     "#8c564b", "#e377c2", "#17becf"};
+
+#ifdef COMOT_WITH_PIONEER
+constexpr const char* kPlatformNames[] = {"boids", "pioneer", "sphero"};
+#else
+constexpr const char* kPlatformNames[] = {"boids", "sphero"};
+#endif
 
 struct RunOptions {
   std::string platform, preset, params, out;
@@ -26,7 +35,12 @@ struct RunOptions {
 std::unique_ptr<SwarmPlatform> MakePlatform(const std::string& name) {
   if (name == "boids") return std::make_unique<BoidSwarmPlatform>();
   if (name == "sphero" || name == "spherobolt") return std::make_unique<SpheroSwarm>();
-  throw CommandError("unknown platform '" + name + "' (known: boids, sphero)", 2);
+#ifdef COMOT_WITH_PIONEER
+  if (name == "pioneer" || name == "pioneer3dx") return std::make_unique<PioneerSwarm>();
+  throw CommandError("unknown platform '" + name + "' (known: boids, pioneer, sphero)", 2);
+#else
+  throw CommandError("unknown platform '" + name + "' (known: boids, sphero; this build has no Bullet gateways)", 2);
+#endif
 }
 
 void Run(const RunOptions& o, bool json) {
@@ -114,7 +128,7 @@ void AddPlatformCommands(CLI::App& app, const GlobalOptions& global) {
   list->callback([&global] {
     nlohmann::json out = nlohmann::json::array();
     Table table({"platform", "robots", "arena", "tick", "bounds"});
-    for (const char* name : {"boids", "sphero"}) {
+    for (const char* name : kPlatformNames) {
       const PlatformDescription d = MakePlatform(name)->description();
       std::string bounds;
       nlohmann::json b = nlohmann::json::object();
@@ -132,7 +146,7 @@ void AddPlatformCommands(CLI::App& app, const GlobalOptions& global) {
 
   auto o = std::make_shared<RunOptions>();
   CLI::App* run = platform->add_subcommand("run", "Run a preset or configuration; write trajectory CSV and picture; print coverage and reward");
-  run->add_option("platform", o->platform, "boids or sphero")->required();
+  run->add_option("platform", o->platform, "boids, pioneer or sphero")->required();
   run->add_option("preset", o->preset, "Preset name (e.g. SR3, SC1; see `comotctl presets`)");
   run->add_option("--params", o->params, "Name=value,... over the preset (or all 11 without one)");
   run->add_option("--seconds", o->seconds, "Simulated seconds (boids: ticks)")->capture_default_str()->check(CLI::PositiveNumber);

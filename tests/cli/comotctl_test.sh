@@ -63,6 +63,8 @@ expect "policy corrupt" 1 "missing field" -- "$ctl" tune --preset drift --policy
 expect "platform list" 0 "spherobolt +3 +200 x 200 cm" -- "$ctl" platform list
 expect "platform run sphero" 0 "coverage [0-9]+ % of the 10 x 10 grid" -- "$ctl" platform run sphero SC2 --seconds 30 --out "$work/sc2"
 [[ -s "$work/sc2.svg" && $(wc -l <"$work/sc2.csv") -eq $((120 * 3 + 1)) ]] && echo "ok   sphero trajectory files" || { echo "FAIL sphero trajectory files"; failures=$((failures + 1)); }
+expect "platform run pioneer" 0 "pioneer3dx PC1: .*" -- "$ctl" platform run pioneer PC1 --seconds 20 --out "$work/pc1"
+[[ -s "$work/pc1.svg" && $(wc -l <"$work/pc1.csv") -eq $((200 * 8 + 1)) ]] && echo "ok   pioneer trajectory files" || { echo "FAIL pioneer trajectory files"; failures=$((failures + 1)); }
 expect "platform unknown preset" 2 "unknown spherobolt preset 'PR1'" -- "$ctl" platform run sphero PR1
 expect "platform unknown" 2 "unknown platform 'roomba'" -- "$ctl" platform run roomba X
 
