@@ -21,17 +21,15 @@ std::string PlatformDescription::UnitOf(Param p) const {
 }
 
 PlatformDescription BoidPlatform() {
-  PlatformDescription boids;
-  boids.name = "boids";
-  boids.agent_count = 200;
-  boids.arena_width = 1000.0;
-  boids.arena_height = 1000.0;
-  boids.tick_seconds = 0.0;
-  boids.length_unit = "boid";
-  boids.speed_unit = "boid/tick";
-  //               Ws      Wa      Wc        Vmax      Vmin    Rs         Rc          Ra          Ps      Pc      Pa
-  boids.bounds = {{{0, 1}, {0, 1}, {0, 0.2}, {0.5, 6}, {0, 6}, {5, 100}, {20, 500}, {20, 500}, {0, 1}, {0, 1}, {0, 1}}};
-  return boids;
+  return {.name = "boids",
+          .agent_count = 200,
+          .arena_width = 1000.0,
+          .arena_height = 1000.0,
+          .tick_seconds = 0.0,
+          .length_unit = "boid",
+          .speed_unit = "boid/tick",
+          //           Ws      Wa      Wc        Vmax      Vmin    Rs         Rc          Ra          Ps      Pc      Pa
+          .bounds = {{{0, 1}, {0, 1}, {0, 0.2}, {0.5, 6}, {0, 6}, {5, 100}, {20, 500}, {20, 500}, {0, 1}, {0, 1}, {0, 1}}}};
 }
 
 SwarmParams Clamp(const PlatformDescription& platform, SwarmParams params) {

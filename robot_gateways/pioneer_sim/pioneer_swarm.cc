@@ -51,27 +51,15 @@ double RangeToBoundary(double x, double y, double angle, double width, double he
 }  // namespace
 
 PlatformDescription PioneerPlatform() {
-  PlatformDescription p;
-  p.name = "pioneer3dx";
-  p.agent_count = 8;
-  p.arena_width = 20.0;
-  p.arena_height = 20.0;
-  p.tick_seconds = 0.1;
-  p.length_unit = "m";
-  p.speed_unit = "m/s";
-  auto set = [&](Param param, double lo, double hi) { p.bounds[static_cast<int>(param)] = {lo, hi}; };
-  set(Param::kWs, 0.0, 5.0);
-  set(Param::kWa, 0.0, 5.0);
-  set(Param::kWc, 0.0, 5.0);
-  set(Param::kVmax, 0.1, 1.2);
-  set(Param::kVmin, 0.0, 1.2);
-  set(Param::kRs, 0.5, 5.0);
-  set(Param::kRc, 1.0, 20.0);
-  set(Param::kRa, 1.0, 20.0);
-  set(Param::kPs, 0.0, 1.0);
-  set(Param::kPc, 0.0, 1.0);
-  set(Param::kPa, 0.0, 1.0);
-  return p;
+  return {.name = "pioneer3dx",
+          .agent_count = 8,
+          .arena_width = 20.0,
+          .arena_height = 20.0,
+          .tick_seconds = 0.1,
+          .length_unit = "m",
+          .speed_unit = "m/s",
+          //           Ws      Wa      Wc      Vmax        Vmin      Rs          Rc         Ra         Ps      Pc      Pa
+          .bounds = {{{0, 5}, {0, 5}, {0, 5}, {0.1, 1.2}, {0, 1.2}, {0.5, 5.0}, {1, 20}, {1, 20}, {0, 1}, {0, 1}, {0, 1}}}};
 }
 
 struct PioneerSwarm::Arena {

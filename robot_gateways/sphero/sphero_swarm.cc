@@ -18,17 +18,15 @@ double Wrap360(double degrees) {
 }  // namespace
 
 PlatformDescription SpheroPlatform() {
-  PlatformDescription sphero;
-  sphero.name = "spherobolt";
-  sphero.agent_count = 3;
-  sphero.arena_width = 200.0;
-  sphero.arena_height = 200.0;
-  sphero.tick_seconds = 0.25;
-  sphero.length_unit = "cm";
-  sphero.speed_unit = "sphero speed unit (0-255)";
-  //                Ws      Wa      Wc      Vmax         Vmin      Rs         Rc          Ra          Ps      Pc      Pa
-  sphero.bounds = {{{0, 2}, {0, 2}, {0, 2}, {20, 255}, {0, 255}, {5, 100}, {10, 200}, {10, 200}, {0, 1}, {0, 1}, {0, 1}}};
-  return sphero;
+  return {.name = "spherobolt",
+          .agent_count = 3,
+          .arena_width = 200.0,
+          .arena_height = 200.0,
+          .tick_seconds = 0.25,
+          .length_unit = "cm",
+          .speed_unit = "sphero speed unit (0-255)",
+          //           Ws      Wa      Wc      Vmax       Vmin      Rs         Rc          Ra          Ps      Pc      Pa
+          .bounds = {{{0, 2}, {0, 2}, {0, 2}, {20, 255}, {0, 255}, {5, 100}, {10, 200}, {10, 200}, {0, 1}, {0, 1}, {0, 1}}}};
 }
 
 SpheroSwarm::SpheroSwarm(SpheroSwarmOptions options) : description_(SpheroPlatform()), options_(options) {
