@@ -24,6 +24,7 @@ add_library(comot_engine STATIC
   recognition/rater.cc
   recognition/uci_csv.cc
   recognition/window_scoring.cc
+  transfer/algorithm1.cc
   tuning/comot_policy.cc
   tuning/evaluator.cc
   tuning/tuner.cc

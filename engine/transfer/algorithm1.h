@@ -1,0 +1,80 @@
+// Algorithm 1 of the paper: per-feature distributions of source (boid) and target (robot) data,
+// KL divergences between every source/target feature pair, the similar source feature S′ of each
+// target feature, and the mapping of target values into the source's range — Eq. 3 (`paper` mode,
+// x · S̄′ / T̄k) or a location-and-scale mapping clamped to the source range (`robust` mode, because
+// Eq. 3 is unstable for zero-mean signed features such as velocity components). Works on any table
+// of rows × features: configuration parameters and temporal features alike.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "engine/common/status.h"
+
+namespace comot {
+
+// Rows × features, row-major.
+struct FeatureTable {
+  std::vector<std::string> names;
+  std::vector<double> values;
+
+  int width() const { return static_cast<int>(names.size()); }
+  size_t rows() const { return names.empty() ? 0 : values.size() / names.size(); }
+  double at(size_t row, int feature) const { return values[row * names.size() + static_cast<size_t>(feature)]; }
+};
+
+enum class TransferMode { kPaper, kRobust };
+// How S′ is chosen for a target feature: the source feature of the same name (robots and boids share
+// the feature set), the one of minimum divergence, or of maximum divergence (the paper's literal text).
+enum class SimilarFeature { kSameName, kMinKld, kMaxKld };
+
+struct TransferOptions {
+  TransferMode mode = TransferMode::kRobust;
+  SimilarFeature selection = SimilarFeature::kSameName;
+  int bins = 50;
+  double smoothing = 1.0;  // additive (Laplace) pseudo-count per bin
+};
+
+struct FeatureStatistics {
+  double mean = 0.0;
+  double mean_abs = 0.0;  // the scale values are divided by before binning (1 for an all-zero feature)
+  double sd = 0.0;
+  double min = 0.0;
+  double max = 0.0;
+};
+FeatureStatistics Describe(const FeatureTable& table, int feature);
+
+// Histograms of scale-normalised values on common bins over [lo, hi], with additive smoothing.
+std::vector<double> Histogram(const FeatureTable& table, int feature, double scale, double lo, double hi,
+                              int bins, double smoothing);
+
+// KLD(P || Q) = Σ p · log(p / q); both smoothed, so every q > 0.
+double KullbackLeibler(const std::vector<double>& p, const std::vector<double>& q);
+
+// How one target feature is mapped into the source space.
+struct FeatureMapping {
+  int target = 0;
+  int source = 0;  // S′
+  double kld = 0.0;  // KLD(PD_S′ || PD_Tk)
+  FeatureStatistics source_stats, target_stats;
+  // Eq. 3 cannot divide by a zero target mean, and the robust mapping cannot scale a constant
+  // feature: such features map to the source mean.
+  bool degenerate = false;
+};
+
+struct TransferMapping {
+  TransferOptions options;
+  std::vector<FeatureMapping> features;       // one per target feature, in target order
+  std::vector<std::vector<double>> divergences;  // [target][source] KLD(PD_Sj || PD_Tk)
+
+  double Apply(int target_feature, double value) const;
+  // Maps a whole row of target features (ViewWidth values) in place.
+  void ApplyRow(double* row) const;
+};
+
+// Builds the target → source mapping (R2B when target = robot, source = boids; B2R the other way).
+Result<TransferMapping> BuildMapping(const FeatureTable& source, const FeatureTable& target,
+                                     const TransferOptions& options);
+
+}  // namespace comot
