@@ -26,19 +26,23 @@ std::string ReadFile(const std::string& path) {
   return contents.str();
 }
 
-void WriteFile(const std::string& path, const std::string& contents) {
+void WriteFileWith(const std::string& path, const std::function<void(std::ostream&)>& write) {
   // Write beside the target and rename, so a failed write never leaves a truncated artefact.
   const std::string temporary = path + ".tmp";
   {
     std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
     if (!out) throw CommandError("cannot open '" + temporary + "' for writing");
-    out << contents;
+    write(out);
     out.flush();
     if (!out) throw CommandError("writing '" + temporary + "' failed");
   }
   if (std::rename(temporary.c_str(), path.c_str()) != 0) {
     throw CommandError("cannot move '" + temporary + "' to '" + path + "'");
   }
+}
+
+void WriteFile(const std::string& path, const std::string& contents) {
+  WriteFileWith(path, [&contents](std::ostream& out) { out << contents; });
 }
 
 KnowledgeBase LoadKnowledgeBase(const std::string& path) {

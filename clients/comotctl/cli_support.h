@@ -2,6 +2,8 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
+#include <ostream>
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
@@ -38,6 +40,9 @@ void Require(const Status& status, const std::string& context);
 
 std::string ReadFile(const std::string& path);
 void WriteFile(const std::string& path, const std::string& contents);
+// Streams into `path` through `write` (for files too large to hold as one string); like WriteFile,
+// the target only appears once everything was written.
+void WriteFileWith(const std::string& path, const std::function<void(std::ostream&)>& write);
 
 // The knowledge base at `path`, or the bundled one when `path` is empty.
 KnowledgeBase LoadKnowledgeBase(const std::string& path);

@@ -35,13 +35,7 @@ void PrintSummaries(const std::vector<std::pair<std::string, const LabelledDatas
 }
 
 void WriteCsv(const LabelledDataset& d, const std::string& path) {
-  const std::string temporary = path + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::trunc);
-    if (!out) throw CommandError("cannot open '" + temporary + "' for writing");
-    Require(WriteUciCsv(d, out), path);
-  }
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) throw CommandError("cannot write '" + path + "'");
+  WriteFileWith(path, [&](std::ostream& out) { Require(WriteUciCsv(d, out), path); });
 }
 
 }  // namespace

@@ -267,12 +267,9 @@ void Tune(const TuneOptions& o, bool json) {
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   sim.SetParams(result.chosen);
   Rater rater{RaterConfig{}};
-  double episode_reward = 0.0;
-  int structured = 0;
-  for (const WindowScore& w : ScoreWindows(sim, kb, rater, o.evaluate_windows, 10)) {
-    episode_reward += w.reward;
-    structured += w.rater_structured;
-  }
+  const EpisodeSummary episode = Summarise(ScoreWindows(sim, kb, rater, o.evaluate_windows, 10));
+  const double episode_reward = episode.cumulative_reward;
+  const int structured = episode.rater_structured_windows;
   if (json) {
     nlohmann::json trace = nlohmann::json::array();
     for (const TuneStep& s : result.trace) {

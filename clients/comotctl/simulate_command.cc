@@ -20,25 +20,6 @@ struct SimulateOptions {
   uint64_t seed = 1;
 };
 
-struct EpisodeSummary {
-  double cumulative_reward = 0.0;
-  int rater_structured_windows = 0;
-  int windows = 0;
-  double mean_structured_fraction = 0.0;
-};
-
-EpisodeSummary Summarise(const std::vector<WindowScore>& scores) {
-  EpisodeSummary s;
-  for (const WindowScore& w : scores) {
-    s.cumulative_reward += w.reward;
-    s.rater_structured_windows += w.rater_structured;
-    s.mean_structured_fraction += w.structured_fraction;
-  }
-  s.windows = static_cast<int>(scores.size());
-  if (s.windows > 0) s.mean_structured_fraction /= s.windows;
-  return s;
-}
-
 RaterConfig RaterByName(const std::string& name) {
   RaterConfig config;
   config.kind = *RaterFromName(name);

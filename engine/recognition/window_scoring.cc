@@ -30,4 +30,16 @@ std::vector<WindowScore> ScoreWindows(BoidSimulator& sim, const KnowledgeBase& k
   return scores;
 }
 
+EpisodeSummary Summarise(const std::vector<WindowScore>& scores) {
+  EpisodeSummary s;
+  for (const WindowScore& w : scores) {
+    s.cumulative_reward += w.reward;
+    s.rater_structured_windows += w.rater_structured;
+    s.mean_structured_fraction += w.structured_fraction;
+  }
+  s.windows = static_cast<int>(scores.size());
+  if (s.windows > 0) s.mean_structured_fraction /= s.windows;
+  return s;
+}
+
 }  // namespace comot

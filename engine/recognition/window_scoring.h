@@ -31,4 +31,18 @@ WindowScore ScoreWindow(BoidSimulator& sim, const KnowledgeBase& kb, Rater& rate
 std::vector<WindowScore> ScoreWindows(BoidSimulator& sim, const KnowledgeBase& kb, Rater& rater,
                                       int windows, int ticks, const FrameObserver& observer = {});
 
+// An episode of scored windows summed up: the cumulative reward is what the paper reads ([250, 500]
+// = likely collective); the rater's share of structured windows is the knowledge-base-free check.
+struct EpisodeSummary {
+  int windows = 0;
+  double cumulative_reward = 0.0;
+  int rater_structured_windows = 0;
+  double mean_structured_fraction = 0.0;
+
+  double rater_structured_share() const {
+    return windows > 0 ? static_cast<double>(rater_structured_windows) / windows : 0.0;
+  }
+};
+EpisodeSummary Summarise(const std::vector<WindowScore>& scores);
+
 }  // namespace comot

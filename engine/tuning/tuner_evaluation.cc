@@ -32,14 +32,10 @@ StartOutcome RunStart(const TunerFactory& make_tuner, const KnowledgeBase& kb,
 
   sim.SetParams(tuned.chosen);
   Rater rater(spec.rater);
-  const std::vector<WindowScore> episode =
-      ScoreWindows(sim, kb, rater, spec.episode_windows, spec.ticks_per_window);
-  int structured = 0;
-  for (const WindowScore& w : episode) {
-    outcome.episode_reward += w.reward;
-    structured += w.rater_structured;
-  }
-  outcome.rater_structured = episode.empty() ? 0.0 : static_cast<double>(structured) / static_cast<double>(episode.size());
+  const EpisodeSummary episode =
+      Summarise(ScoreWindows(sim, kb, rater, spec.episode_windows, spec.ticks_per_window));
+  outcome.episode_reward = episode.cumulative_reward;
+  outcome.rater_structured = episode.rater_structured_share();
   outcome.success = outcome.episode_reward >= spec.success_reward;
   return outcome;
 }

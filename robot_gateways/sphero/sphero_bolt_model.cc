@@ -11,28 +11,28 @@ constexpr double kRadiansPerDegree = std::numbers::pi / 180.0;
 // Odometry error is drawn every this many metres travelled (small against the 50 cm wall look-ahead).
 constexpr double kDriftStep = 0.01;
 
-double Wrap360(double degrees) {
-  const double wrapped = std::fmod(degrees, 360.0);
-  return wrapped < 0.0 ? wrapped + 360.0 : wrapped;
-}
-
 // Signed shortest turn from `from` to `to`, in (−180, 180].
 double TurnBetween(double from, double to) {
-  double turn = Wrap360(to - from);
+  double turn = WrapDegrees(to - from);
   if (turn > 180.0) turn -= 360.0;
   return turn;
 }
 
 }  // namespace
 
+double WrapDegrees(double degrees) {
+  const double wrapped = std::fmod(degrees, 360.0);
+  return wrapped < 0.0 ? wrapped + 360.0 : wrapped;
+}
+
 SpheroBoltModel::SpheroBoltModel(double x, double y, double heading_degrees, SpheroBoltParameters parameters,
                                  uint64_t seed)
-    : parameters_(parameters), rng_(seed), x_(x), y_(y), heading_(Wrap360(heading_degrees)),
+    : parameters_(parameters), rng_(seed), x_(x), y_(y), heading_(WrapDegrees(heading_degrees)),
       commanded_heading_(heading_) {}
 
 void SpheroBoltModel::DriveWithHeading(int speed, int heading_degrees) {
   commanded_speed_ = std::clamp(speed, 0, 255) / 255.0 * parameters_.top_speed;
-  commanded_heading_ = Wrap360(heading_degrees);
+  commanded_heading_ = WrapDegrees(heading_degrees);
 }
 
 void SpheroBoltModel::ResetLocator() {
@@ -44,7 +44,7 @@ void SpheroBoltModel::Advance(double seconds) {
   const double speed_gain = 1.0 - std::exp(-seconds / parameters_.speed_time_constant);
   const double heading_gain = 1.0 - std::exp(-seconds / parameters_.heading_time_constant);
   speed_ += (commanded_speed_ - speed_) * speed_gain;
-  heading_ = Wrap360(heading_ + TurnBetween(heading_, commanded_heading_) * heading_gain);
+  heading_ = WrapDegrees(heading_ + TurnBetween(heading_, commanded_heading_) * heading_gain);
   const double distance = speed_ * seconds;
   x_ += distance * std::sin(heading_ * kRadiansPerDegree);
   y_ += distance * std::cos(heading_ * kRadiansPerDegree);

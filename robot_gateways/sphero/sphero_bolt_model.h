@@ -18,6 +18,9 @@
 
 namespace comot {
 
+// A heading in degrees brought into [0, 360), the range "drive with heading" takes.
+double WrapDegrees(double degrees);
+
 struct SpheroBoltParameters {
   double top_speed = 2.25;             // m/s at speed 255
   double speed_time_constant = 0.30;   // s, first-order response of speed to the command

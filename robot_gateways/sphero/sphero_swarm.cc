@@ -10,11 +10,6 @@ namespace {
 
 constexpr double kDegrees = 180.0 / std::numbers::pi;
 
-double Wrap360(double degrees) {
-  const double wrapped = std::fmod(degrees, 360.0);
-  return wrapped < 0.0 ? wrapped + 360.0 : wrapped;
-}
-
 }  // namespace
 
 PlatformDescription SpheroPlatform() {
@@ -78,7 +73,7 @@ double SpheroSwarm::VirtualWall(double x_cm, double y_cm, double heading_degrees
   double heading = heading_degrees;
   if ((ahead_x < 0.0 && dx < 0.0) || (ahead_x > description_.arena_width && dx > 0.0)) heading = -heading;
   if ((ahead_y < 0.0 && dy < 0.0) || (ahead_y > description_.arena_height && dy > 0.0)) heading = 180.0 - heading;
-  return Wrap360(heading);
+  return WrapDegrees(heading);
 }
 
 Trajectory SpheroSwarm::Run(const SwarmParams& params, int ticks) {
@@ -91,7 +86,7 @@ Trajectory SpheroSwarm::Run(const SwarmParams& params, int ticks) {
     for (size_t i = 0; i < robots_.size(); ++i) {
       const Velocity v = DesiredVelocity(features_.data() + i * kRawFeatureCount, params, rng_);
       const double speed = std::hypot(v.x, v.y);
-      const double heading = Wrap360(std::atan2(v.x, v.y) * kDegrees);
+      const double heading = WrapDegrees(std::atan2(v.x, v.y) * kDegrees);
       robots_[i].DriveWithHeading(static_cast<int>(std::lround(std::min(speed, 255.0))),
                                   static_cast<int>(std::lround(VirtualWall(now.swarm.x[i], now.swarm.y[i], heading))) % 360);
     }
