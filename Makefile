@@ -2,7 +2,9 @@
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
 DEBIAN_PACKAGES := cmake make g++ pkg-config libeigen3-dev nlohmann-json3-dev libcli11-dev \
-                   libgtest-dev libgmock-dev libbenchmark-dev libbullet-dev
+                   libgtest-dev libgmock-dev libbenchmark-dev libbullet-dev libsqlite3-dev \
+                   libprotobuf-dev protobuf-compiler libgrpc++-dev protobuf-compiler-grpc \
+                   prometheus-cpp-dev libcivetweb-dev
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 COMOTCTL := $(BUILD_DIR)/clients/comotctl/comotctl
 

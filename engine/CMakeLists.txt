@@ -11,6 +11,7 @@ add_library(comot_engine STATIC
   platform/platform_description.cc
   platform/presets.cc
   platform/swarm_params.cc
+  platform/trajectory_features.cc
   recognition/cart.cc
   rl/adam.cc
   rl/mlp.cc
@@ -25,6 +26,13 @@ add_library(comot_engine STATIC
   recognition/uci_csv.cc
   recognition/window_scoring.cc
   transfer/algorithm1.cc
+  transfer/feature_distribution.cc
+  transfer/library_growth.cc
+  transfer/robot_data.cc
+  transfer/robot_recognition.cc
+  transfer/robot_tuning.cc
+  transfer/source_statistics.cc
+  transfer/transfer_library.cc
   tuning/comot_policy.cc
   tuning/evaluator.cc
   tuning/tuner.cc

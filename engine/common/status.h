@@ -11,7 +11,7 @@ namespace comot {
 
 class Status {
  public:
-  enum class Code { kOk, kInvalidArgument, kNotFound, kFailedPrecondition, kInternal };
+  enum class Code { kOk, kInvalidArgument, kNotFound, kAlreadyExists, kFailedPrecondition, kCancelled, kInternal };
 
   Status() = default;
   static Status Ok() { return Status(); }
@@ -19,6 +19,11 @@ class Status {
     return Status(Code::kInvalidArgument, std::move(message));
   }
   static Status NotFound(std::string message) { return Status(Code::kNotFound, std::move(message)); }
+  static Status AlreadyExists(std::string message) {
+    return Status(Code::kAlreadyExists, std::move(message));
+  }
+  // A long computation stopped because its caller asked it to (a cancelled job).
+  static Status Cancelled(std::string message) { return Status(Code::kCancelled, std::move(message)); }
   static Status FailedPrecondition(std::string message) {
     return Status(Code::kFailedPrecondition, std::move(message));
   }
@@ -57,3 +62,9 @@ class Result {
 };
 
 }  // namespace comot
+
+// Returns the Status of `expr` from the enclosing function unless it is OK.
+#define COMOT_RETURN_IF_ERROR(expr)                 \
+  do {                                              \
+    if (::comot::Status status_ = (expr); !status_.ok()) return status_; \
+  } while (0)

@@ -2,22 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 
+#include "engine/common/fnv.h"
 #include "engine/recognition/evaluation.h"
 
 namespace comot {
 namespace {
 
 constexpr std::string_view kFormat = "comot.knowledge_base.v1";
-
-uint64_t Fnv1a(std::string_view bytes, uint64_t hash = 0xcbf29ce484222325ULL) {
-  for (unsigned char c : bytes) {
-    hash ^= c;
-    hash *= 0x100000001b3ULL;
-  }
-  return hash;
-}
 
 }  // namespace
 
@@ -66,6 +58,12 @@ double KnowledgeBase::StructuredFraction(const float* raw_rows, int64_t rows) co
          static_cast<double>(rows);
 }
 
+double KnowledgeBase::StructuredFractionOfViewRows(const float* view_rows, int64_t rows) const {
+  if (rows <= 0) return 0.0;
+  return static_cast<double>(classifier_.CountStructured(view_rows, rows, ViewWidth(view_))) /
+         static_cast<double>(rows);
+}
+
 std::string KnowledgeBase::ToJson() const {
   nlohmann::json json = RulesToJson(tree_, ViewFeatureNames(view_));
   json["format"] = kFormat;
@@ -105,11 +103,7 @@ uint64_t KnowledgeBase::Hash() const {
   return Fnv1a(RulesToJson(tree_, ViewFeatureNames(view_)).dump(), Fnv1a(ViewName(view_)));
 }
 
-std::string KnowledgeBase::HashHex() const {
-  char buffer[17];
-  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(Hash()));
-  return buffer;
-}
+std::string KnowledgeBase::HashHex() const { return comot::HashHex(Hash()); }
 
 std::vector<float> ProjectRows(FeatureView view, const LabelledDataset& data) {
   const int width = ViewWidth(view);

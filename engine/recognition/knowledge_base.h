@@ -40,6 +40,9 @@ class KnowledgeBase {
   double StructuredFraction(std::span<const double> raw_rows) const;
   double StructuredFraction(const float* raw_rows, int64_t rows) const;
   uint8_t Classify(const float* raw_row) const;
+  // The same on rows already in the knowledge base's view (ViewWidth(view()) values each), such as
+  // robot rows a transfer library mapped into boid space.
+  double StructuredFractionOfViewRows(const float* view_rows, int64_t rows) const;
 
   // Human-readable artefact: {"format", "view", "features", "provenance", "rules": [...]}.
   std::string ToJson() const;

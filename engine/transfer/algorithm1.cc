@@ -5,39 +5,28 @@
 
 namespace comot {
 
-FeatureStatistics Describe(const FeatureTable& table, int feature) {
-  FeatureStatistics s;
-  const size_t n = table.rows();
-  if (n == 0) return s;
-  s.min = s.max = table.at(0, feature);
-  double sum = 0.0, sum_abs = 0.0;
-  for (size_t r = 0; r < n; ++r) {
-    const double v = table.at(r, feature);
-    sum += v;
-    sum_abs += std::fabs(v);
-    s.min = std::min(s.min, v);
-    s.max = std::max(s.max, v);
-  }
-  s.mean = sum / static_cast<double>(n);
-  s.mean_abs = sum_abs > 0.0 ? sum_abs / static_cast<double>(n) : 1.0;
-  double squares = 0.0;
-  for (size_t r = 0; r < n; ++r) squares += (table.at(r, feature) - s.mean) * (table.at(r, feature) - s.mean);
-  s.sd = std::sqrt(squares / static_cast<double>(n));
-  return s;
+std::string_view ModeName(TransferMode mode) { return mode == TransferMode::kPaper ? "paper" : "robust"; }
+
+std::optional<TransferMode> ModeFromName(std::string_view name) {
+  if (name == "paper") return TransferMode::kPaper;
+  if (name == "robust") return TransferMode::kRobust;
+  return std::nullopt;
 }
 
-std::vector<double> Histogram(const FeatureTable& table, int feature, double scale, double lo, double hi,
-                              int bins, double smoothing) {
-  std::vector<double> counts(static_cast<size_t>(bins), smoothing);
-  const double width = hi > lo ? (hi - lo) / bins : 1.0;
-  for (size_t r = 0; r < table.rows(); ++r) {
-    const double v = table.at(r, feature) / scale;
-    const int bin = std::clamp(static_cast<int>((v - lo) / width), 0, bins - 1);
-    counts[static_cast<size_t>(bin)] += 1.0;
+std::string_view SelectionName(SimilarFeature selection) {
+  switch (selection) {
+    case SimilarFeature::kSameName: return "same_name";
+    case SimilarFeature::kMinKld: return "min_kld";
+    case SimilarFeature::kMaxKld: return "max_kld";
   }
-  const double total = static_cast<double>(table.rows()) + smoothing * bins;
-  for (double& c : counts) c /= total;
-  return counts;
+  return "same_name";
+}
+
+std::optional<SimilarFeature> SelectionFromName(std::string_view name) {
+  for (SimilarFeature s : {SimilarFeature::kSameName, SimilarFeature::kMinKld, SimilarFeature::kMaxKld}) {
+    if (SelectionName(s) == name) return s;
+  }
+  return std::nullopt;
 }
 
 double KullbackLeibler(const std::vector<double>& p, const std::vector<double>& q) {
@@ -48,16 +37,14 @@ double KullbackLeibler(const std::vector<double>& p, const std::vector<double>& 
   return d;
 }
 
-Result<TransferMapping> BuildMapping(const FeatureTable& source, const FeatureTable& target,
+bool IsDegenerate(TransferMode mode, const FeatureStatistics& target) {
+  return mode == TransferMode::kPaper ? std::fabs(target.mean) < 1e-12 : target.sd < 1e-12;
+}
+
+Result<TransferMapping> BuildMapping(const DistributionSet& source, const DistributionSet& target,
                                      const TransferOptions& options) {
-  for (const FeatureTable* t : {&source, &target}) {
-    if (t->width() == 0 || t->rows() == 0) return Status::InvalidArgument("transfer: a table is empty");
-    if (t->values.size() != t->rows() * static_cast<size_t>(t->width())) {
-      return Status::InvalidArgument("transfer: a table's values are not rows x features");
-    }
-    for (double v : t->values) {
-      if (!std::isfinite(v)) return Status::InvalidArgument("transfer: tables must hold finite values");
-    }
+  if (source.width() == 0 || target.width() == 0 || source.rows() == 0 || target.rows() == 0) {
+    return Status::InvalidArgument("transfer: a table is empty");
   }
   if (options.bins < 2 || !(options.smoothing > 0.0)) {
     return Status::InvalidArgument("transfer: need at least 2 bins and a positive smoothing");
@@ -66,29 +53,25 @@ Result<TransferMapping> BuildMapping(const FeatureTable& source, const FeatureTa
     return Status::InvalidArgument("transfer: same_name selection needs the same features in the same order (source has " +
                                    std::to_string(source.width()) + ", target " + std::to_string(target.width()) + ")");
   }
-  std::vector<FeatureStatistics> s_stats, t_stats;
-  for (int j = 0; j < source.width(); ++j) s_stats.push_back(Describe(source, j));
-  for (int k = 0; k < target.width(); ++k) t_stats.push_back(Describe(target, k));
-  // Common bins over every scale-normalised value of both tables.
+  // Common bins over every scale-normalised value of both sides.
   double lo = 1e300, hi = -1e300;
-  for (int j = 0; j < source.width(); ++j) {
-    lo = std::min(lo, s_stats[j].min / s_stats[j].mean_abs);
-    hi = std::max(hi, s_stats[j].max / s_stats[j].mean_abs);
+  for (const DistributionSet* set : {&source, &target}) {
+    for (const FeatureDistribution& d : set->features) {
+      lo = std::min(lo, d.stats.min / d.stats.scale());
+      hi = std::max(hi, d.stats.max / d.stats.scale());
+    }
   }
-  for (int k = 0; k < target.width(); ++k) {
-    lo = std::min(lo, t_stats[k].min / t_stats[k].mean_abs);
-    hi = std::max(hi, t_stats[k].max / t_stats[k].mean_abs);
-  }
+  const auto histogram = [&](const FeatureDistribution& d) {
+    return Rebin(d, d.stats.scale(), lo, hi, options.bins, options.smoothing);
+  };
   std::vector<std::vector<double>> s_hist, t_hist;
-  for (int j = 0; j < source.width(); ++j) {
-    s_hist.push_back(Histogram(source, j, s_stats[j].mean_abs, lo, hi, options.bins, options.smoothing));
-  }
-  for (int k = 0; k < target.width(); ++k) {
-    t_hist.push_back(Histogram(target, k, t_stats[k].mean_abs, lo, hi, options.bins, options.smoothing));
-  }
+  for (const FeatureDistribution& d : source.features) s_hist.push_back(histogram(d));
+  for (const FeatureDistribution& d : target.features) t_hist.push_back(histogram(d));
 
   TransferMapping mapping;
   mapping.options = options;
+  mapping.source_names = source.names;
+  mapping.target_names = target.names;
   for (int k = 0; k < target.width(); ++k) {
     std::vector<double> row;
     for (int j = 0; j < source.width(); ++j) row.push_back(KullbackLeibler(s_hist[j], t_hist[k]));
@@ -98,13 +81,22 @@ Result<TransferMapping> BuildMapping(const FeatureTable& source, const FeatureTa
     } else if (options.selection == SimilarFeature::kMaxKld) {
       chosen = static_cast<int>(std::max_element(row.begin(), row.end()) - row.begin());
     }
-    FeatureMapping f{k, chosen, row[static_cast<size_t>(chosen)], s_stats[chosen], t_stats[k], false};
-    f.degenerate = options.mode == TransferMode::kPaper ? std::fabs(f.target_stats.mean) < 1e-12
-                                                        : f.target_stats.sd < 1e-12;
+    FeatureMapping f{k, chosen, row[static_cast<size_t>(chosen)], source.features[chosen].stats,
+                     target.features[k].stats, false};
+    f.degenerate = IsDegenerate(options.mode, f.target_stats);
     mapping.features.push_back(f);
     mapping.divergences.push_back(std::move(row));
   }
   return mapping;
+}
+
+Result<TransferMapping> BuildMapping(const FeatureTable& source, const FeatureTable& target,
+                                     const TransferOptions& options) {
+  Result<DistributionSet> s = Summarise(source);
+  if (!s.ok()) return s.status();
+  Result<DistributionSet> t = Summarise(target);
+  if (!t.ok()) return t.status();
+  return BuildMapping(*s, *t, options);
 }
 
 double TransferMapping::Apply(int target_feature, double value) const {

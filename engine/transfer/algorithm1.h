@@ -6,28 +6,25 @@
 // of rows × features: configuration parameters and temporal features alike.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "engine/common/status.h"
+#include "engine/transfer/feature_distribution.h"
 
 namespace comot {
-
-// Rows × features, row-major.
-struct FeatureTable {
-  std::vector<std::string> names;
-  std::vector<double> values;
-
-  int width() const { return static_cast<int>(names.size()); }
-  size_t rows() const { return names.empty() ? 0 : values.size() / names.size(); }
-  double at(size_t row, int feature) const { return values[row * names.size() + static_cast<size_t>(feature)]; }
-};
 
 enum class TransferMode { kPaper, kRobust };
 // How S′ is chosen for a target feature: the source feature of the same name (robots and boids share
 // the feature set), the one of minimum divergence, or of maximum divergence (the paper's literal text).
 enum class SimilarFeature { kSameName, kMinKld, kMaxKld };
+
+std::string_view ModeName(TransferMode mode);  // "paper" / "robust"
+std::optional<TransferMode> ModeFromName(std::string_view name);
+std::string_view SelectionName(SimilarFeature selection);  // "same_name" / "min_kld" / "max_kld"
+std::optional<SimilarFeature> SelectionFromName(std::string_view name);
 
 struct TransferOptions {
   TransferMode mode = TransferMode::kRobust;
@@ -35,19 +32,6 @@ struct TransferOptions {
   int bins = 50;
   double smoothing = 1.0;  // additive (Laplace) pseudo-count per bin
 };
-
-struct FeatureStatistics {
-  double mean = 0.0;
-  double mean_abs = 0.0;  // the scale values are divided by before binning (1 for an all-zero feature)
-  double sd = 0.0;
-  double min = 0.0;
-  double max = 0.0;
-};
-FeatureStatistics Describe(const FeatureTable& table, int feature);
-
-// Histograms of scale-normalised values on common bins over [lo, hi], with additive smoothing.
-std::vector<double> Histogram(const FeatureTable& table, int feature, double scale, double lo, double hi,
-                              int bins, double smoothing);
 
 // KLD(P || Q) = Σ p · log(p / q); both smoothed, so every q > 0.
 double KullbackLeibler(const std::vector<double>& p, const std::vector<double>& q);
@@ -63,8 +47,11 @@ struct FeatureMapping {
   bool degenerate = false;
 };
 
+bool IsDegenerate(TransferMode mode, const FeatureStatistics& target);
+
 struct TransferMapping {
   TransferOptions options;
+  std::vector<std::string> source_names, target_names;
   std::vector<FeatureMapping> features;       // one per target feature, in target order
   std::vector<std::vector<double>> divergences;  // [target][source] KLD(PD_Sj || PD_Tk)
 
@@ -74,6 +61,9 @@ struct TransferMapping {
 };
 
 // Builds the target → source mapping (R2B when target = robot, source = boids; B2R the other way).
+Result<TransferMapping> BuildMapping(const DistributionSet& source, const DistributionSet& target,
+                                     const TransferOptions& options);
+// The same on rows (summarised first).
 Result<TransferMapping> BuildMapping(const FeatureTable& source, const FeatureTable& target,
                                      const TransferOptions& options);
 

@@ -36,12 +36,20 @@ TEST(Transfer, RobustModeMapsLocationAndScaleAndClampsToTheSourceRange) {
 TEST(Transfer, KullbackLeiblerEqualsTheHandComputedValue) {
   EXPECT_NEAR(KullbackLeibler({0.5, 0.5}, {0.25, 0.75}), 0.5 * std::log(2.0) + 0.5 * std::log(2.0 / 3.0), 1e-15);
   EXPECT_DOUBLE_EQ(KullbackLeibler({0.2, 0.8}, {0.2, 0.8}), 0.0);
-  const FeatureTable t = Table({"a"}, {0, 1, 2, 3});
-  const std::vector<double> h = Histogram(t, 0, 1.0, 0.0, 4.0, 4, 1.0);
+}
+
+TEST(Transfer, RebinnedHistogramsAreSmoothedProbabilitiesOnTheCommonBins) {
+  // Values sit mid-way between the common edges, so no fine bin straddles one.
+  Result<DistributionSet> d = Summarise(Table({"a"}, {0.5, 1.5, 1.5, 3.5}));
+  ASSERT_TRUE(d.ok());
+  const std::vector<double> h = Rebin(d->features[0], 1.0, 0.0, 4.0, 4, 1.0);
   double sum = 0;
   for (double p : h) sum += p;
   EXPECT_DOUBLE_EQ(sum, 1.0);
-  EXPECT_DOUBLE_EQ(h[0], 2.0 / 8.0);  // (1 + 1) / (4 + 4·1)
+  EXPECT_NEAR(h[0], 2.0 / 8.0, 1e-12);  // (1 + 1) / (4 + 4·1)
+  EXPECT_NEAR(h[1], 3.0 / 8.0, 1e-12);
+  EXPECT_NEAR(h[2], 1.0 / 8.0, 1e-12);
+  EXPECT_NEAR(h[3], 2.0 / 8.0, 1e-12);
 }
 
 TEST(Transfer, IdenticalDistributionsSelectTheSameNamedFeature) {

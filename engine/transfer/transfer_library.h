@@ -1,0 +1,73 @@
+// TransferLibrary: one platform's transfer between robot and boid space (DESIGN §3.5) — R2B and B2R
+// mappings of the 11 configuration parameters and of the temporal features on one view, the robot
+// data they were built from (counts of random and collective behaviours), the source statistics id,
+// mode, view, selection, class share of the source, and build metrics. Serialises to JSON that
+// parses back to an identical library (doubles round-trip exactly), for storage as immutable
+// versions.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "engine/common/status.h"
+#include "engine/features/feature_view.h"
+#include "engine/platform/platform_description.h"
+#include "engine/transfer/algorithm1.h"
+#include "engine/transfer/robot_data.h"
+#include "engine/transfer/source_statistics.h"
+
+namespace comot {
+
+// Which class share the boid source statistics are mixed at.
+//  kClassBalanced: half structured, half not (default): the robot data's centre meets the boids'
+//    decision boundary region rather than one class.
+//  kRobotShare: the robot data's own share of collective rows (an iterative library starts with
+//    none, so its first version maps onto unstructured boids only).
+enum class SourceBalance { kClassBalanced, kRobotShare };
+std::string_view BalanceName(SourceBalance balance);  // "class_balanced" / "robot_share"
+std::optional<SourceBalance> BalanceFromName(std::string_view name);
+
+struct LibraryOptions {
+  TransferOptions transfer;
+  FeatureView view = FeatureView::kRecognition;
+  SourceBalance balance = SourceBalance::kClassBalanced;
+};
+
+struct LibraryMetrics {
+  double build_seconds = 0.0;
+  int64_t robot_rows = 0;
+  double mean_config_kld = 0.0;   // mean KLD(PD_S′ || PD_Tk) over R2B configuration features
+  double mean_feature_kld = 0.0;  // the same over R2B temporal features
+};
+
+struct TransferLibrary {
+  std::string platform;
+  LibraryOptions options;
+  std::string source_statistics_id;
+  double source_structured_share = 0.5;
+  int random_behaviours = 0;
+  int collective_behaviours = 0;
+  std::vector<std::string> behaviour_names;
+  TransferMapping config_r2b, config_b2r;      // the 11 parameters
+  TransferMapping features_r2b, features_b2r;  // the view's temporal features
+  LibraryMetrics metrics;
+
+  // R2B of a robot configuration, clamped to the boid bounds (CoMoT's search space).
+  SwarmParams ConfigToBoids(const SwarmParams& robot, const PlatformDescription& boids) const;
+  // B2R of a boid configuration, clamped to the robot's bounds.
+  SwarmParams ConfigToRobot(const SwarmParams& boid, const PlatformDescription& robot) const;
+  // R2B of `n` rows of the library's view, in place.
+  void FeaturesToBoids(double* rows, size_t n) const;
+
+  std::string ToJson() const;
+  // Rejects malformed documents with a message naming the field.
+  static Result<TransferLibrary> FromJson(std::string_view text);
+};
+
+// Algorithm 1 in both directions on the boid statistics and the robot data: needs at least one
+// behaviour with telemetry.
+Result<TransferLibrary> BuildLibrary(const SourceStatistics& source, const RobotDataset& robot,
+                                     std::string platform, const LibraryOptions& options);
+
+}  // namespace comot

@@ -1,0 +1,259 @@
+// Transfer libraries end to end on small data: boid source statistics from a small generated data
+// set, robot data from the Sphero simulation, libraries in both modes, serialisation, growth.
+#include <cmath>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "data/bundled_data.h"
+#include "engine/recognition/dataset_generator.h"
+#include "engine/transfer/library_growth.h"
+#include "engine/transfer/robot_recognition.h"
+#include "engine/tuning/comot_policy.h"
+#include "robot_gateways/sphero/sphero_swarm.h"
+
+namespace comot {
+namespace {
+
+using ::testing::HasSubstr;
+
+const SourceStatistics& SmallSource() {
+  static const SourceStatistics stats = [] {
+    DatasetSpec spec;
+    spec.target_rows = 60'000;
+    spec.threads = 2;
+    Result<GeneratedDataset> data = GenerateDataset(spec);
+    EXPECT_TRUE(data.ok());
+    Result<SourceStatistics> s = ComputeSourceStatistics(data->train, 64, {{"rows", data->train.rows()}});
+    EXPECT_TRUE(s.ok()) << s.status().message();
+    return *s;
+  }();
+  return stats;
+}
+
+const KnowledgeBase& BundledKb() {
+  static const KnowledgeBase kb = *KnowledgeBase::FromJson(embedded::KnowledgeBaseJson());
+  return kb;
+}
+
+std::vector<Preset> SpheroPresets(const std::string& intent) {
+  std::vector<Preset> out;
+  const std::vector<Preset> all = *ParsePresets(embedded::PresetsJson());
+  for (const Preset& p : all) {
+    if (p.platform == "spherobolt" && (intent.empty() || p.intent == intent)) out.push_back(p);
+  }
+  return out;
+}
+
+RunOnPlatform SpheroRunner() {
+  auto swarm = std::make_shared<SpheroSwarm>();
+  auto runs = std::make_shared<uint64_t>(0);
+  return [swarm, runs](const SwarmParams& params, int ticks) -> Result<Trajectory> {
+    swarm->Reset(++*runs);
+    return swarm->Run(params, ticks);
+  };
+}
+
+const RobotDataset& SpheroOneShotData() {
+  static const RobotDataset data = *RecordPresets(SpheroPresets(""), SpheroRunner(), 60);
+  return data;
+}
+
+TEST(SourceStatistics, SerialisationRoundTripsExactlyAndDetectsEdits) {
+  const SourceStatistics& s = SmallSource();
+  ASSERT_EQ(s.features.size(), 3u);
+  const std::string json = s.ToJson();
+  Result<SourceStatistics> back = SourceStatistics::FromJson(json);
+  ASSERT_TRUE(back.ok()) << back.status().message();
+  EXPECT_EQ(back->ToJson(), json);
+  EXPECT_EQ(back->Id(), s.Id());
+  const FeatureDistribution& a = s.features.at(FeatureView::kRecognition).structured.features[0];
+  const FeatureDistribution& b = back->features.at(FeatureView::kRecognition).structured.features[0];
+  EXPECT_EQ(a.mass, b.mass);
+  EXPECT_EQ(a.stats.sd, b.stats.sd);
+
+  std::string edited = json;
+  const size_t at = edited.find("\"mean\":") + 7;
+  edited.insert(at, "1");
+  EXPECT_THAT(SourceStatistics::FromJson(edited).status().message(), HasSubstr("does not match the content"));
+  EXPECT_THAT(SourceStatistics::FromJson("{\"format\":\"x\"}").status().message(), HasSubstr("'format'"));
+}
+
+TEST(SourceStatistics, MixingGivesTheMixtureMoments) {
+  const ClassDistributions& c = SmallSource().configurations;
+  for (double share : {0.0, 0.3, 0.5, 1.0}) {
+    const DistributionSet mixed = Mix(c, share);
+    for (size_t f = 0; f < mixed.features.size(); ++f) {
+      const FeatureStatistics& s1 = c.structured.features[f].stats;
+      const FeatureStatistics& s0 = c.unstructured.features[f].stats;
+      EXPECT_NEAR(mixed.features[f].stats.mean, share * s1.mean + (1 - share) * s0.mean, 1e-12);
+      double mass = 0;
+      for (double m : mixed.features[f].mass) mass += m;
+      EXPECT_NEAR(mass, 1.0, 1e-9);
+    }
+    if (share == 1.0) {
+      EXPECT_DOUBLE_EQ(mixed.features[0].stats.sd, c.structured.features[0].stats.sd);
+      EXPECT_DOUBLE_EQ(mixed.features[0].stats.min, c.structured.features[0].stats.min);
+    }
+  }
+}
+
+TEST(TransferLibrary, RobotToBoidsAndBackReturnsTheConfigurationWithinOnePercent) {
+  // Exact inverse mappings, except where R2B had to clamp: CoMoT searches the boid bounds only, and
+  // the robust mode also keeps values within the boid data's range. Such coordinates must sit on a
+  // boundary; every other one comes back within 1 % of its range.
+  const PlatformDescription sphero = SpheroSwarm().description();
+  const PlatformDescription boids = BoidPlatform();
+  for (TransferMode mode : {TransferMode::kRobust, TransferMode::kPaper}) {
+    LibraryOptions options;
+    options.transfer.mode = mode;
+    Result<TransferLibrary> lib = BuildLibrary(SmallSource(), SpheroOneShotData(), "spherobolt", options);
+    ASSERT_TRUE(lib.ok()) << lib.status().message();
+    int round_tripped = 0, clamped = 0;
+    for (const RobotBehaviour& b : SpheroOneShotData().behaviours) {
+      const SwarmParams boid = lib->ConfigToBoids(b.params, boids);
+      ASSERT_TRUE(Validate(boids, boid).ok()) << b.name;
+      const SwarmParams back = lib->ConfigToRobot(boid, sphero);
+      const SwarmParams unit_back = Normalise(sphero, back), unit = Normalise(sphero, b.params);
+      for (int p = 0; p < kParamCount; ++p) {
+        const FeatureStatistics& source = lib->config_r2b.features[p].source_stats;
+        const double v = boid.values[p];
+        const bool on_boundary = v == boids.bounds[p].min || v == boids.bounds[p].max ||
+                                 (mode == TransferMode::kRobust && (v == source.min || v == source.max));
+        if (std::fabs(unit_back.values[p] - unit.values[p]) <= 0.01) {
+          ++round_tripped;
+        } else {
+          ++clamped;
+          EXPECT_TRUE(on_boundary) << ModeName(mode) << " " << b.name << " " << kParamNames[p] << " -> " << v;
+        }
+      }
+    }
+    EXPECT_GT(round_tripped, 10 * clamped) << ModeName(mode);
+  }
+}
+
+TEST(TransferLibrary, SerialisationRoundTripsExactly) {
+  LibraryOptions options;
+  options.transfer.selection = SimilarFeature::kMaxKld;
+  options.balance = SourceBalance::kRobotShare;
+  Result<TransferLibrary> lib = BuildLibrary(SmallSource(), SpheroOneShotData(), "spherobolt", options);
+  ASSERT_TRUE(lib.ok());
+  const std::string json = lib->ToJson();
+  Result<TransferLibrary> back = TransferLibrary::FromJson(json);
+  ASSERT_TRUE(back.ok()) << back.status().message();
+  EXPECT_EQ(back->ToJson(), json);
+  EXPECT_EQ(back->options.transfer.selection, SimilarFeature::kMaxKld);
+  EXPECT_EQ(back->options.balance, SourceBalance::kRobotShare);
+  EXPECT_EQ(back->random_behaviours, 6);
+  EXPECT_EQ(back->collective_behaviours, 6);
+  std::vector<double> a = SpheroOneShotData().behaviours[0].raw_rows, b = a;
+  std::vector<double> va(a.size() / kRawFeatureCount * kRecognitionFeatureCount), vb;
+  for (size_t r = 0; r < a.size() / kRawFeatureCount; ++r) {
+    ProjectRow(FeatureView::kRecognition, a.data() + r * kRawFeatureCount, va.data() + r * kRecognitionFeatureCount);
+  }
+  vb = va;
+  lib->FeaturesToBoids(va.data(), va.size() / kRecognitionFeatureCount);
+  back->FeaturesToBoids(vb.data(), vb.size() / kRecognitionFeatureCount);
+  EXPECT_EQ(va, vb);
+}
+
+TEST(TransferLibrary, MalformedDocumentsAreRejectedNamingTheField) {
+  Result<TransferLibrary> lib = BuildLibrary(SmallSource(), SpheroOneShotData(), "spherobolt", {});
+  ASSERT_TRUE(lib.ok());
+  nlohmann::json json = nlohmann::json::parse(lib->ToJson());
+  json["mode"] = "quadratic";
+  EXPECT_THAT(TransferLibrary::FromJson(json.dump()).status().message(), HasSubstr("unknown mode 'quadratic'"));
+  json = nlohmann::json::parse(lib->ToJson());
+  json["features_r2b"]["features"][2]["kld"] = "x";
+  EXPECT_THAT(TransferLibrary::FromJson(json.dump()).status().message(), HasSubstr("features_r2b: field 'kld'"));
+  json = nlohmann::json::parse(lib->ToJson());
+  json["view"] = "raw12";  // the mappings are of the recognition view
+  EXPECT_THAT(TransferLibrary::FromJson(json.dump()).status().message(), HasSubstr("not those of the library's view"));
+  EXPECT_THAT(TransferLibrary::FromJson("[]").status().message(), HasSubstr("not a JSON object"));
+}
+
+TEST(TransferLibrary, RejectsDataItCannotBuildFrom) {
+  EXPECT_THAT(BuildLibrary(SmallSource(), RobotDataset{}, "x", {}).status().message(), HasSubstr("no robot behaviours"));
+  RobotDataset silent;
+  silent.behaviours.push_back({"SR1", false, SpheroPresets("random")[0].params, {}});
+  EXPECT_THAT(BuildLibrary(SmallSource(), silent, "x", {}).status().message(), HasSubstr("'SR1' has no telemetry"));
+  RobotDataset broken = SpheroOneShotData();
+  broken.behaviours[0].raw_rows[5] = NAN;
+  EXPECT_THAT(BuildLibrary(SmallSource(), broken, "x", {}).status().message(), HasSubstr("not finite"));
+}
+
+TEST(TransferLibrary, ALibraryOfAnotherViewCannotFeedTheKnowledgeBase) {
+  LibraryOptions options;
+  options.view = FeatureView::kRecognition7;
+  Result<TransferLibrary> lib = BuildLibrary(SmallSource(), SpheroOneShotData(), "spherobolt", options);
+  ASSERT_TRUE(lib.ok());
+  EXPECT_EQ(CheckCompatible(BundledKb(), &*lib).code(), Status::Code::kFailedPrecondition);
+  options.view = FeatureView::kRaw12;
+  Result<TransferLibrary> raw = BuildLibrary(SmallSource(), SpheroOneShotData(), "spherobolt", options);
+  ASSERT_TRUE(raw.ok());
+  EXPECT_TRUE(CheckCompatible(BundledKb(), &*raw).ok());
+  const double f = RobotStructuredFraction(SpheroOneShotData().behaviours[0].raw_rows, BundledKb(), &*raw);
+  EXPECT_GE(f, 0.0);
+  EXPECT_LE(f, 1.0);
+}
+
+TEST(LibraryGrowth, TheIterativeLoopTerminatesBalancedAndStoresEveryVersion) {
+  const KnowledgeBase& kb = BundledKb();
+  const ComotPolicy policy = *ComotPolicy::FromJson(embedded::PolicyJson(), kb, BoidPlatform());
+  std::vector<Preset> random = SpheroPresets("random");
+  random.resize(3);
+  const RunOnPlatform run = SpheroRunner();
+  Result<RobotDataset> initial = RecordPresets(random, run, 40);
+  ASSERT_TRUE(initial.ok());
+  GrowthSpec spec;
+  spec.ticks_per_behaviour = 40;
+  std::vector<int> stored;
+  std::vector<int> collective_counts;
+  const TunerFactory comot = [&](uint64_t) { return std::make_unique<ComotTuner>(policy); };
+  Result<GrowthResult> grown = GrowLibrary(
+      SmallSource(), *initial, "spherobolt", SpheroSwarm().description(), run, comot, kb, spec,
+      [&](const GrowthIteration& it, const RobotDataset& data) {
+        stored.push_back(it.iteration);
+        collective_counts.push_back(it.library.collective_behaviours);
+        EXPECT_EQ(static_cast<int>(data.behaviours.size()), 3 + it.iteration);
+        if (it.iteration > 0) {
+          EXPECT_EQ(it.tuned_from, random[static_cast<size_t>(it.iteration - 1)].name);
+          EXPECT_EQ(it.tuning.boid_trace.size(), 10u);
+          EXPECT_TRUE(Validate(SpheroSwarm().description(), it.tuning.robot_chosen).ok());
+        }
+        return Status::Ok();
+      });
+  ASSERT_TRUE(grown.ok()) << grown.status().message();
+  EXPECT_TRUE(grown->balanced);
+  EXPECT_EQ(grown->iterations, 3);
+  EXPECT_EQ(stored, (std::vector<int>{0, 1, 2, 3}));
+  EXPECT_EQ(collective_counts, (std::vector<int>{0, 1, 2, 3}));
+  EXPECT_EQ(grown->library.random_behaviours, 3);
+  EXPECT_EQ(grown->library.collective_behaviours, 3);
+
+  // A failing store (a cancelled job) stops the loop at once and its status comes back.
+  int calls = 0;
+  Result<GrowthResult> cancelled = GrowLibrary(SmallSource(), *initial, "spherobolt", SpheroSwarm().description(), run,
+                                               comot, kb, spec, [&](const GrowthIteration& it, const RobotDataset&) {
+                                                 ++calls;
+                                                 return it.iteration == 1 ? Status::Cancelled("job cancelled")
+                                                                          : Status::Ok();
+                                               });
+  EXPECT_EQ(cancelled.status().code(), Status::Code::kCancelled);
+  EXPECT_EQ(calls, 2);
+}
+
+TEST(LibraryGrowth, NeedsRandomBehavioursToStartFrom) {
+  RobotDataset only_collective;
+  for (const RobotBehaviour& b : SpheroOneShotData().behaviours) {
+    if (b.collective) only_collective.behaviours.push_back(b);
+  }
+  const TunerFactory untuned = [](uint64_t) { return std::make_unique<UntunedTuner>(); };
+  Result<GrowthResult> r = GrowLibrary(SmallSource(), only_collective, "spherobolt", SpheroSwarm().description(),
+                                       SpheroRunner(), untuned, BundledKb(), {},
+                                       [](const GrowthIteration&, const RobotDataset&) { return Status::Ok(); });
+  EXPECT_THAT(r.status().message(), HasSubstr("at least one random behaviour"));
+}
+
+}  // namespace
+}  // namespace comot
