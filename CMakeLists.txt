@@ -33,6 +33,7 @@ endif()
 
 add_subdirectory(engine)
 add_subdirectory(data)
+add_subdirectory(storage)
 add_subdirectory(robot_gateways/sphero)
 if(COMOT_BUILD_GATEWAYS)
   add_subdirectory(robot_gateways/pioneer_sim)

@@ -1,0 +1,148 @@
+// Opening, pragmas and schema migrations, against real files.
+#include "storage/schema.h"
+
+#include <array>
+#include <fstream>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "storage/store.h"
+#include "storage/store_test_support.h"
+
+namespace comot {
+namespace {
+
+using ::testing::HasSubstr;
+
+std::int64_t UserVersion(const std::filesystem::path& path) {
+  Result<Database> database = Database::Open(path);
+  EXPECT_TRUE(database.ok()) << database.status().message();
+  if (!database.ok()) return -1;
+  Result<std::int64_t> version = database->QueryInt("PRAGMA user_version");
+  EXPECT_TRUE(version.ok()) << version.status().message();
+  return version.ok() ? *version : -1;
+}
+
+std::int64_t TableCount(Database& database) {
+  Result<std::int64_t> count = database.QueryInt("SELECT COUNT(*) FROM sqlite_schema WHERE type = 'table'");
+  EXPECT_TRUE(count.ok()) << count.status().message();
+  return count.ok() ? *count : -1;
+}
+
+TEST(Schema, OpeningAnEmptyFileMigratesToTheLatestVersion) {
+  TestTempDir dir;
+  const std::filesystem::path path = dir.path() / "fresh" / "nested" / "comot.db";  // directories are created
+  {
+    Result<std::unique_ptr<Store>> store = Store::Open(path);
+    ASSERT_TRUE(store.ok()) << store.status().message();
+    Result<StorageSettings> settings = (*store)->Settings();
+    ASSERT_TRUE(settings.ok());
+    EXPECT_EQ(settings->schema_version, static_cast<int>(SchemaMigrations().size()));
+    EXPECT_GE(settings->schema_version, 1);
+  }
+  EXPECT_TRUE(std::filesystem::exists(path));
+  EXPECT_EQ(UserVersion(path), static_cast<std::int64_t>(SchemaMigrations().size()));
+
+  Result<Database> database = Database::Open(path);
+  ASSERT_TRUE(database.ok());
+  for (const char* table : {"platforms", "behaviours", "telemetry_windows", "library_versions", "active_versions",
+                            "growth_history", "jobs", "artefacts"}) {
+    Result<std::int64_t> found = database->QueryInt(
+        std::string("SELECT COUNT(*) FROM sqlite_schema WHERE type = 'table' AND name = '") + table + "'");
+    ASSERT_TRUE(found.ok());
+    EXPECT_EQ(*found, 1) << table;
+  }
+}
+
+TEST(Schema, ReopeningAMigratedFileChangesNothing) {
+  TestTempDir dir;
+  const std::filesystem::path path = dir.path() / "comot.db";
+  {
+    Result<std::unique_ptr<Store>> store = Store::Open(path);
+    ASSERT_TRUE(store.ok());
+    ASSERT_TRUE((*store)->CreatePlatform({"pioneer3dx", "{}", "[]", 0}).ok());
+  }
+  Result<Database> before = Database::Open(path);
+  ASSERT_TRUE(before.ok());
+  const std::int64_t tables = TableCount(*before);
+  Result<std::unique_ptr<Store>> reopened = Store::Open(path);
+  ASSERT_TRUE(reopened.ok()) << reopened.status().message();
+  EXPECT_EQ(TableCount(*before), tables);
+  EXPECT_EQ(UserVersion(path), static_cast<std::int64_t>(SchemaMigrations().size()));
+  EXPECT_TRUE((*reopened)->GetPlatform("pioneer3dx").ok());
+}
+
+TEST(Schema, AFileFromANewerComotIsRefused) {
+  TestTempDir dir;
+  const std::filesystem::path path = dir.path() / "comot.db";
+  {
+    Result<Database> database = Database::Open(path);
+    ASSERT_TRUE(database.ok());
+    const std::size_t newer = SchemaMigrations().size() + 1;
+    ASSERT_TRUE(database->Exec("PRAGMA user_version = " + std::to_string(newer)).ok());
+  }
+  Result<std::unique_ptr<Store>> store = Store::Open(path);
+  ASSERT_FALSE(store.ok());
+  EXPECT_EQ(store.status().code(), Status::Code::kFailedPrecondition);
+  EXPECT_THAT(store.status().message(), HasSubstr("newer than this build of comot knows"));
+  EXPECT_THAT(store.status().message(), HasSubstr(path.string()));
+}
+
+TEST(Schema, TheConnectionRunsWithTheRequiredPragmas) {
+  TestTempDir dir;
+  Result<std::unique_ptr<Store>> store = Store::Open(dir.path() / "comot.db");
+  ASSERT_TRUE(store.ok());
+  Result<StorageSettings> settings = (*store)->Settings();
+  ASSERT_TRUE(settings.ok()) << settings.status().message();
+  EXPECT_EQ(settings->journal_mode, "wal");
+  EXPECT_EQ(settings->synchronous, 2);  // FULL
+  EXPECT_TRUE(settings->foreign_keys);
+  EXPECT_EQ(settings->busy_timeout_ms, 5000);
+  // WAL is a property of the file: another connection sees it too.
+  Result<Database> other = Database::Open(dir.path() / "comot.db");
+  ASSERT_TRUE(other.ok());
+  Result<std::string> journal_mode = other->QueryText("PRAGMA journal_mode");
+  ASSERT_TRUE(journal_mode.ok());
+  EXPECT_EQ(*journal_mode, "wal");
+}
+
+TEST(Schema, AFailingMigrationStepLeavesTheFileAtThePreviousVersion) {
+  TestTempDir dir;
+  Result<Database> database = Database::Open(dir.path() / "steps.db");
+  ASSERT_TRUE(database.ok());
+  const std::array<Migration, 2> steps = {{
+      {"first", "CREATE TABLE first_step (a INTEGER);"},
+      {"second", "CREATE TABLE second_step (b INTEGER); INSERT INTO no_such_table VALUES (1);"},
+  }};
+  const Status failed = ApplyMigrations(*database, steps);
+  ASSERT_FALSE(failed.ok());
+  EXPECT_THAT(failed.message(), HasSubstr("schema migration 2 (second) failed"));
+  EXPECT_THAT(failed.message(), HasSubstr("no_such_table"));
+  Result<std::int64_t> version = database->QueryInt("PRAGMA user_version");
+  ASSERT_TRUE(version.ok());
+  EXPECT_EQ(*version, 1);
+  Result<std::int64_t> second = database->QueryInt("SELECT COUNT(*) FROM sqlite_schema WHERE name = 'second_step'");
+  ASSERT_TRUE(second.ok());
+  EXPECT_EQ(*second, 0);  // the failed step's first statement was rolled back with it
+
+  // Fixing the step and applying again resumes at step 2 (step 1 is not re-run, which would fail).
+  const std::array<Migration, 2> fixed = {{steps[0], {"second", "CREATE TABLE second_step (b INTEGER);"}}};
+  ASSERT_TRUE(ApplyMigrations(*database, fixed).ok());
+  version = database->QueryInt("PRAGMA user_version");
+  ASSERT_TRUE(version.ok());
+  EXPECT_EQ(*version, 2);
+}
+
+TEST(Schema, AnUnopenablePathIsReportedWithThePath) {
+  TestTempDir dir;
+  const std::filesystem::path blocker = dir.path() / "file";
+  { std::ofstream(blocker) << "x"; }
+  Result<std::unique_ptr<Store>> store = Store::Open(blocker / "comot.db");  // parent is a regular file
+  ASSERT_FALSE(store.ok());
+  EXPECT_EQ(store.status().code(), Status::Code::kInvalidArgument);
+  EXPECT_THAT(store.status().message(), HasSubstr((blocker / "comot.db").string()));
+}
+
+}  // namespace
+}  // namespace comot
