@@ -8,7 +8,7 @@ DEBIAN_PACKAGES := cmake make g++ pkg-config libeigen3-dev nlohmann-json3-dev li
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 COMOTCTL := $(BUILD_DIR)/clients/comotctl/comotctl
 
-.PHONY: deps build run test bench knowledge-base policy comot-report clean
+.PHONY: deps build run test bench knowledge-base policy source-statistics comot-report clean
 
 deps:
 	@missing=$$(for p in $(DEBIAN_PACKAGES); do \
@@ -42,6 +42,12 @@ knowledge-base: build
 # learning curve, then rebuilds so the binaries embed it.
 policy: build
 	$(COMOTCTL) policy train --out data/comot_policy.json
+	$(MAKE) build
+
+# Summarises the labelled boid data set (4 M rows, the knowledge base's seed) per class and view:
+# data/source_statistics.json, the boid side of every transfer library; then rebuilds to embed it.
+source-statistics: build
+	$(COMOTCTL) transfer source-statistics --out data/source_statistics.json
 	$(MAKE) build
 
 # Evaluates untuned, random search, hill-climbing and CoMoT on 200 held-out starts: docs/comot.md.

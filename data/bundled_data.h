@@ -9,5 +9,6 @@ namespace comot::embedded {
 std::string_view PresetsJson();
 std::string_view KnowledgeBaseJson();
 std::string_view PolicyJson();
+std::string_view SourceStatisticsJson();
 
 }  // namespace comot::embedded

@@ -4,9 +4,11 @@ add_executable(comotctl
   dataset_command.cc
   knowledge_base_command.cc
   platform_command.cc
+  platforms.cc
   policy_command.cc
   simulate_command.cc
   svg_chart.cc
+  transfer_command.cc
 )
 target_link_libraries(comotctl PRIVATE comot_engine comot_sphero comot_bundled_data CLI11::CLI11)
 comot_warnings(comotctl)

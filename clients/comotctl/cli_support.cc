@@ -64,6 +64,16 @@ ComotPolicy LoadPolicy(const std::string& path, const KnowledgeBase& kb) {
   return Require(ComotPolicy::FromJson(bundled, kb, BoidPlatform()), "bundled policy");
 }
 
+SourceStatistics LoadSourceStatistics(const std::string& path) {
+  if (!path.empty()) return Require(SourceStatistics::FromJson(ReadFile(path)), path);
+  const std::string_view bundled = embedded::SourceStatisticsJson();
+  if (bundled.empty()) {
+    throw CommandError("this build has no bundled source statistics: run `make source-statistics` and rebuild, "
+                       "or pass --source FILE");
+  }
+  return Require(SourceStatistics::FromJson(bundled), "bundled source statistics");
+}
+
 const std::vector<Preset>& BundledPresets() {
   static const std::vector<Preset> presets =
       Require(ParsePresets(embedded::PresetsJson()), "bundled presets");

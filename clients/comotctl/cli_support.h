@@ -15,6 +15,7 @@
 #include "engine/common/status.h"
 #include "engine/platform/presets.h"
 #include "engine/recognition/knowledge_base.h"
+#include "engine/transfer/source_statistics.h"
 #include "engine/tuning/comot_policy.h"
 
 namespace comot::cli {
@@ -49,6 +50,9 @@ KnowledgeBase LoadKnowledgeBase(const std::string& path);
 const std::vector<Preset>& BundledPresets();
 // The policy at `path`, or the bundled one when `path` is empty; checked against `kb`.
 ComotPolicy LoadPolicy(const std::string& path, const KnowledgeBase& kb);
+
+// The boid source statistics at `path`, or the bundled ones when `path` is empty.
+SourceStatistics LoadSourceStatistics(const std::string& path);
 
 // Configuration from a preset name and/or "Name=value,..." assignments (applied over the preset).
 SwarmParams ResolveParams(const std::string& platform, const std::string& preset,

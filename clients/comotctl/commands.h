@@ -33,5 +33,6 @@ void AddKnowledgeBaseCommands(CLI::App& app, const GlobalOptions& global);
 void AddSimulateCommands(CLI::App& app, const GlobalOptions& global);
 void AddPolicyCommands(CLI::App& app, const GlobalOptions& global);
 void AddPlatformCommands(CLI::App& app, const GlobalOptions& global);
+void AddTransferCommands(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace comot::cli

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   comot::cli::AddSimulateCommands(app, global);
   comot::cli::AddPolicyCommands(app, global);
   comot::cli::AddPlatformCommands(app, global);
+  comot::cli::AddTransferCommands(app, global);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

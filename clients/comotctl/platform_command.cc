@@ -6,24 +6,16 @@
 #include "clients/comotctl/cli_support.h"
 #include "clients/comotctl/commands.h"
 #include "clients/comotctl/svg_chart.h"
-#include "engine/boids/boid_swarm_platform.h"
+#include "clients/comotctl/platforms.h"
 #include "engine/coverage/coverage.h"
-#include "robot_gateways/sphero/sphero_swarm.h"
-#ifdef COMOT_WITH_PIONEER
-#include "robot_gateways/pioneer_sim/pioneer_swarm.h"
-#endif
+#include "engine/platform/trajectory_features.h"
+#include "engine/transfer/robot_recognition.h"
 
 namespace comot::cli {
 namespace {
 
 constexpr const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
                                     "#8c564b", "#e377c2", "#17becf"};
-
-#ifdef COMOT_WITH_PIONEER
-constexpr const char* kPlatformNames[] = {"boids", "pioneer", "sphero"};
-#else
-constexpr const char* kPlatformNames[] = {"boids", "sphero"};
-#endif
 
 struct RunOptions {
   std::string platform, preset, params, out;
@@ -32,25 +24,13 @@ struct RunOptions {
   std::string kb;
 };
 
-std::unique_ptr<SwarmPlatform> MakePlatform(const std::string& name) {
-  if (name == "boids") return std::make_unique<BoidSwarmPlatform>();
-  if (name == "sphero" || name == "spherobolt") return std::make_unique<SpheroSwarm>();
-#ifdef COMOT_WITH_PIONEER
-  if (name == "pioneer" || name == "pioneer3dx") return std::make_unique<PioneerSwarm>();
-  throw CommandError("unknown platform '" + name + "' (known: boids, pioneer, sphero)", 2);
-#else
-  throw CommandError("unknown platform '" + name + "' (known: boids, sphero; this build has no Bullet gateways)", 2);
-#endif
-}
-
 void Run(const RunOptions& o, bool json) {
   std::unique_ptr<SwarmPlatform> platform = MakePlatform(o.platform);
   const PlatformDescription& d = platform->description();
   const SwarmParams params = ResolveParams(d.name, o.preset, o.params);
   Require(Validate(d, params), "configuration");
   const KnowledgeBase kb = LoadKnowledgeBase(o.kb);
-  const double tick = d.tick_seconds > 0 ? d.tick_seconds : 1.0;  // a boid tick is one step
-  const int ticks = std::max(1, static_cast<int>(std::lround(o.seconds / tick)));
+  const int ticks = TicksFor(d, o.seconds);
   platform->Reset(o.seed);
   const Trajectory trajectory = platform->Run(params, ticks);
 
@@ -81,19 +61,12 @@ void Run(const RunOptions& o, bool json) {
 
   const CoverageCurve coverage = MeasureCoverage(trajectory, d);
   // Reward of the robot data as the knowledge base sees it without a transfer library: ten-tick
-  // windows of the robots' own features (the transfer library maps them into boid space first).
-  FeatureExtractor extractor;
-  std::vector<double> features;
+  // windows of the robots' own features (`comotctl transfer tune` judges through a library).
+  const std::vector<double> fractions =
+      RobotWindowFractions(TrajectoryFeatures(trajectory, params), 10 * static_cast<size_t>(d.agent_count), kb, nullptr);
   double reward = 0.0;
-  int windows = 0;
-  for (size_t start = 0; start + 10 <= trajectory.frames.size(); start += 10, ++windows) {
-    double f = 0.0;
-    for (size_t t = start; t < start + 10; ++t) {
-      extractor.Compute(trajectory.frames[t].swarm, RadiiOf(params), &features);
-      f += kb.StructuredFraction(features) / 10.0;
-    }
-    reward += Reward(f);
-  }
+  for (double f : fractions) reward += Reward(f);
+  const int windows = static_cast<int>(fractions.size());
   if (json) {
     std::cout << nlohmann::json{{"platform", d.name},
                                 {"preset", o.preset},
@@ -128,7 +101,7 @@ void AddPlatformCommands(CLI::App& app, const GlobalOptions& global) {
   list->callback([&global] {
     nlohmann::json out = nlohmann::json::array();
     Table table({"platform", "robots", "arena", "tick", "bounds"});
-    for (const char* name : kPlatformNames) {
+    for (const std::string& name : PlatformNames()) {
       const PlatformDescription d = MakePlatform(name)->description();
       std::string bounds;
       nlohmann::json b = nlohmann::json::object();

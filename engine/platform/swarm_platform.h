@@ -5,8 +5,10 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <vector>
 
+#include "engine/common/status.h"
 #include "engine/features/temporal_features.h"
 #include "engine/platform/platform_description.h"
 
@@ -34,5 +36,9 @@ class SwarmPlatform {
   // control ticks, returning the state after each tick.
   virtual Trajectory Run(const SwarmParams& params, int ticks) = 0;
 };
+
+// How callers run a configuration on a platform without owning it: a simulation here, a gateway
+// behind the server there. Runs `ticks` control ticks from a fresh placement of the robots.
+using RunOnPlatform = std::function<Result<Trajectory>(const SwarmParams& params, int ticks)>;
 
 }  // namespace comot

@@ -24,8 +24,8 @@ Result<RobotDataset> RecordPresets(const std::vector<Preset>& presets, const Run
   return data;
 }
 
-Result<GrowthResult> GrowLibrary(const SourceStatistics& source, RobotDataset initial, const std::string& platform_name,
-                                 const PlatformDescription& robot, const RunOnPlatform& run,
+Result<GrowthResult> GrowLibrary(const SourceStatistics& source, RobotDataset initial, const PlatformDescription& robot,
+                                 const RunOnPlatform& run,
                                  const TunerFactory& make_tuner, const KnowledgeBase& kb, const GrowthSpec& spec,
                                  const StoreIteration& store) {
   std::vector<size_t> random;
@@ -35,7 +35,7 @@ Result<GrowthResult> GrowLibrary(const SourceStatistics& source, RobotDataset in
   if (random.empty()) return Status::FailedPrecondition("library growth needs at least one random behaviour");
   GrowthResult result;
   result.data = std::move(initial);
-  Result<TransferLibrary> library = BuildLibrary(source, result.data, platform_name, spec.library);
+  Result<TransferLibrary> library = BuildLibrary(source, result.data, robot, spec.library, spec.tuning.boids);
   if (!library.ok()) return library.status();
   COMOT_RETURN_IF_ERROR(CheckCompatible(kb, &*library));
   {
@@ -49,14 +49,14 @@ Result<GrowthResult> GrowLibrary(const SourceStatistics& source, RobotDataset in
     const RobotBehaviour& from = result.data.behaviours[random[static_cast<size_t>(result.iterations) % random.size()]];
     it.tuned_from = from.name;
     const std::unique_ptr<Tuner> tuner = make_tuner(Rng::Derive(spec.seed, 2 * it.iteration).Next());
-    it.tuning = TuneRobot(*library, robot, from.params, *tuner, kb, spec.tuning,
+    it.tuning = TuneRobot(&*library, robot, from.params, *tuner, kb, spec.tuning,
                           Rng::Derive(spec.seed, 2 * it.iteration + 1).Next());
     Result<RobotBehaviour> tuned = RecordBehaviour(run, "tuned:" + from.name + "#" + std::to_string(it.iteration),
                                                    it.tuning.robot_chosen, /*collective=*/true, spec.ticks_per_behaviour);
     if (!tuned.ok()) return tuned.status();
     it.tuned_structured_fraction = RobotStructuredFraction(tuned->raw_rows, kb, &*library);
     result.data.behaviours.push_back(std::move(*tuned));
-    library = BuildLibrary(source, result.data, platform_name, spec.library);
+    library = BuildLibrary(source, result.data, robot, spec.library, spec.tuning.boids);
     if (!library.ok()) return library.status();
     it.library = *library;
     ++result.iterations;

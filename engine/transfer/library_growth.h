@@ -22,10 +22,6 @@
 
 namespace comot {
 
-// Runs a robot configuration for `ticks` control ticks on a fresh placement of the robots and
-// returns what they reported.
-using RunOnPlatform = std::function<Result<Trajectory>(const SwarmParams& robot_params, int ticks)>;
-
 // Runs one configuration and keeps its telemetry as a behaviour.
 Result<RobotBehaviour> RecordBehaviour(const RunOnPlatform& run, std::string name, const SwarmParams& params,
                                        bool collective, int ticks);
@@ -62,8 +58,7 @@ struct GrowthResult {
   bool balanced = false;
 };
 
-Result<GrowthResult> GrowLibrary(const SourceStatistics& source, RobotDataset initial, const std::string& platform_name,
-                                 const PlatformDescription& robot, const RunOnPlatform& run,
+Result<GrowthResult> GrowLibrary(const SourceStatistics& source, RobotDataset initial, const PlatformDescription& robot, const RunOnPlatform& run,
                                  const TunerFactory& make_tuner, const KnowledgeBase& kb, const GrowthSpec& spec,
                                  const StoreIteration& store);
 

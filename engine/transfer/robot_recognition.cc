@@ -1,6 +1,7 @@
 #include "engine/transfer/robot_recognition.h"
 
 #include "engine/features/temporal_features.h"
+#include "engine/platform/trajectory_features.h"
 
 namespace comot {
 
@@ -38,6 +39,21 @@ std::vector<double> RobotWindowFractions(std::span<const double> raw_rows, size_
     fractions.push_back(RobotStructuredFraction(raw_rows.subspan(first, window_values), kb, library));
   }
   return fractions;
+}
+
+Result<RobotEpisode> RunRobotEpisode(const RunOnPlatform& run, const SwarmParams& params, int windows,
+                                     int ticks_per_window, const KnowledgeBase& kb, const TransferLibrary* library) {
+  COMOT_RETURN_IF_ERROR(CheckCompatible(kb, library));
+  Result<Trajectory> trajectory = run(params, windows * ticks_per_window);
+  if (!trajectory.ok()) return trajectory.status();
+  if (trajectory->frames.empty()) return Status::FailedPrecondition("the run reported no frames");
+  RobotEpisode episode;
+  const size_t robots = trajectory->frames[0].swarm.size();
+  episode.window_fractions = RobotWindowFractions(TrajectoryFeatures(*trajectory, params),
+                                                  robots * static_cast<size_t>(ticks_per_window), kb, library);
+  for (double f : episode.window_fractions) episode.cumulative_reward += Reward(f);
+  episode.trajectory = std::move(*trajectory);
+  return episode;
 }
 
 RecognitionScores EvaluateRecognition(const RobotDataset& data, const KnowledgeBase& kb,

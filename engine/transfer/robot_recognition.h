@@ -7,6 +7,7 @@
 #include <span>
 #include <vector>
 
+#include "engine/platform/swarm_platform.h"
 #include "engine/recognition/knowledge_base.h"
 #include "engine/transfer/robot_data.h"
 #include "engine/transfer/transfer_library.h"
@@ -26,6 +27,16 @@ double RobotStructuredFraction(std::span<const double> raw_rows, const Knowledge
 // last window is dropped.
 std::vector<double> RobotWindowFractions(std::span<const double> raw_rows, size_t rows_per_window,
                                          const KnowledgeBase& kb, const TransferLibrary* library);
+
+// A configuration run on the platform for `windows` windows and judged window by window: the
+// paper's cumulative reward of a (tuned) behaviour, Fig. 8–9.
+struct RobotEpisode {
+  std::vector<double> window_fractions;
+  double cumulative_reward = 0.0;  // Σ 5(2f − 1): [250, 500] reads as likely collective
+  Trajectory trajectory;
+};
+Result<RobotEpisode> RunRobotEpisode(const RunOnPlatform& run, const SwarmParams& params, int windows,
+                                     int ticks_per_window, const KnowledgeBase& kb, const TransferLibrary* library);
 
 struct RecognitionScores {
   // Per row: a row is right when the knowledge base's verdict equals its behaviour's label.

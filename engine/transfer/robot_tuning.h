@@ -1,6 +1,8 @@
 // Tuning a robot through its library (Fig. 5): the robot configuration goes into boid space (R2B),
 // a tuner (CoMoT) perturbs it for at most `budget` windows on a boid swarm judged by the knowledge
 // base, and the configuration it keeps comes back to robot space (B2R). Offline: no robot runs.
+// Without a library the robot's values are taken as boid values (clamped to the boid bounds) and the
+// result clamped to the robot's: the paper's "no transfer" baseline.
 #pragma once
 
 #include <vector>
@@ -26,7 +28,7 @@ struct RobotTuning {
 };
 
 // `seed` places the boid swarm the tuner runs on.
-RobotTuning TuneRobot(const TransferLibrary& library, const PlatformDescription& robot, const SwarmParams& robot_start,
+RobotTuning TuneRobot(const TransferLibrary* library, const PlatformDescription& robot, const SwarmParams& robot_start,
                       Tuner& tuner, const KnowledgeBase& kb, const BoidSpaceTuning& spec, uint64_t seed);
 
 }  // namespace comot

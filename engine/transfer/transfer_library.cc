@@ -145,7 +145,44 @@ SwarmParams MapConfiguration(const TransferMapping& m, const SwarmParams& params
   return Clamp(into, out);
 }
 
+// A parameter uniform over its bounds: the statistics the bounds mapping is the robust mapping of.
+FeatureStatistics UniformOver(const ParamBounds& b) {
+  FeatureStatistics s;
+  s.min = b.min;
+  s.max = b.max;
+  s.mean = 0.5 * (b.min + b.max);
+  s.sd = b.span() / std::sqrt(12.0);
+  // E|x| of U(min, max): the scale Algorithm 1 would normalise by.
+  s.mean_abs = b.min >= 0.0 || b.max <= 0.0 ? std::fabs(s.mean)
+                                             : (b.min * b.min + b.max * b.max) / (2.0 * b.span());
+  return s;
+}
+
+TransferMapping BoundsMapping(const PlatformDescription& from, const PlatformDescription& to) {
+  TransferMapping m;
+  m.options.mode = TransferMode::kRobust;
+  m.options.selection = SimilarFeature::kSameName;
+  m.source_names = m.target_names = std::vector<std::string>(kParamNames.begin(), kParamNames.end());
+  for (int p = 0; p < kParamCount; ++p) {
+    FeatureMapping f{p, p, 0.0, UniformOver(to.bounds[p]), UniformOver(from.bounds[p]), false};
+    f.degenerate = IsDegenerate(m.options.mode, f.target_stats);
+    m.features.push_back(f);
+    m.divergences.push_back(std::vector<double>(kParamCount, 0.0));
+  }
+  return m;
+}
+
 }  // namespace
+
+std::string_view ConfigurationTransferName(ConfigurationTransfer c) {
+  return c == ConfigurationTransfer::kBounds ? "bounds" : "algorithm1";
+}
+
+std::optional<ConfigurationTransfer> ConfigurationTransferFromName(std::string_view name) {
+  if (name == "bounds") return ConfigurationTransfer::kBounds;
+  if (name == "algorithm1") return ConfigurationTransfer::kAlgorithm1;
+  return std::nullopt;
+}
 
 std::string_view BalanceName(SourceBalance balance) {
   return balance == SourceBalance::kClassBalanced ? "class_balanced" : "robot_share";
@@ -176,6 +213,7 @@ std::string TransferLibrary::ToJson() const {
       {"platform", platform},
       {"mode", ModeName(options.transfer.mode)},
       {"selection", SelectionName(options.transfer.selection)},
+      {"configuration", ConfigurationTransferName(options.configuration)},
       {"view", ViewName(options.view)},
       {"balance", BalanceName(options.balance)},
       {"bins", options.transfer.bins},
@@ -205,8 +243,12 @@ Result<TransferLibrary> TransferLibrary::FromJson(std::string_view text) {
     return r.Fail("field 'format' must be \"" + std::string(kFormat) + "\"");
   }
   TransferLibrary lib;
-  std::string mode, selection, view, balance;
+  std::string mode, selection, view, balance, configuration;
   COMOT_RETURN_IF_ERROR(r.String(json, "platform", &lib.platform));
+  COMOT_RETURN_IF_ERROR(r.String(json, "configuration", &configuration));
+  const auto parsed_configuration = ConfigurationTransferFromName(configuration);
+  if (!parsed_configuration) return r.Fail("unknown configuration transfer '" + configuration + "' (bounds or algorithm1)");
+  lib.options.configuration = *parsed_configuration;
   COMOT_RETURN_IF_ERROR(r.String(json, "mode", &mode));
   COMOT_RETURN_IF_ERROR(r.String(json, "selection", &selection));
   COMOT_RETURN_IF_ERROR(r.String(json, "view", &view));
@@ -261,8 +303,9 @@ Result<TransferLibrary> TransferLibrary::FromJson(std::string_view text) {
   return lib;
 }
 
-Result<TransferLibrary> BuildLibrary(const SourceStatistics& source, const RobotDataset& robot, std::string platform,
-                                     const LibraryOptions& options) {
+Result<TransferLibrary> BuildLibrary(const SourceStatistics& source, const RobotDataset& robot,
+                                     const PlatformDescription& platform, const LibraryOptions& options,
+                                     const PlatformDescription& boids) {
   const auto started = std::chrono::steady_clock::now();
   const auto view_stats = source.features.find(options.view);
   if (view_stats == source.features.end()) {
@@ -291,7 +334,7 @@ Result<TransferLibrary> BuildLibrary(const SourceStatistics& source, const Robot
   const DistributionSet boid_rows = Mix(view_stats->second, share(row_labels));
 
   TransferLibrary lib;
-  lib.platform = std::move(platform);
+  lib.platform = platform.name;
   lib.options = options;
   lib.source_statistics_id = source.Id();
   lib.source_structured_share = share(row_labels);
@@ -303,10 +346,16 @@ Result<TransferLibrary> BuildLibrary(const SourceStatistics& source, const Robot
     const DistributionSet& to;
     TransferMapping* out;
   };
-  for (const Direction& d : {Direction{boid_configs, *robot_configs, &lib.config_r2b},
-                             Direction{*robot_configs, boid_configs, &lib.config_b2r},
-                             Direction{boid_rows, *robot_rows, &lib.features_r2b},
-                             Direction{*robot_rows, boid_rows, &lib.features_b2r}}) {
+  std::vector<Direction> directions = {Direction{boid_rows, *robot_rows, &lib.features_r2b},
+                                       Direction{*robot_rows, boid_rows, &lib.features_b2r}};
+  if (options.configuration == ConfigurationTransfer::kAlgorithm1) {
+    directions.push_back({boid_configs, *robot_configs, &lib.config_r2b});
+    directions.push_back({*robot_configs, boid_configs, &lib.config_b2r});
+  } else {
+    lib.config_r2b = BoundsMapping(platform, boids);
+    lib.config_b2r = BoundsMapping(boids, platform);
+  }
+  for (const Direction& d : directions) {
     Result<TransferMapping> m = BuildMapping(d.from, d.to, options.transfer);
     if (!m.ok()) return m.status();
     *d.out = std::move(*m);

@@ -28,8 +28,23 @@ enum class SourceBalance { kClassBalanced, kRobotShare };
 std::string_view BalanceName(SourceBalance balance);  // "class_balanced" / "robot_share"
 std::optional<SourceBalance> BalanceFromName(std::string_view name);
 
+// How the 11 configuration parameters cross between the platforms.
+//  kAlgorithm1 (default): Algorithm 1 on the robot behaviours' configurations, like the temporal
+//    features (the paper). Measured best for one-shot libraries (README, "Transfer"). Its limit: a
+//    parameter the random presets barely vary (the Sphero presets' Wa is 0–0.02) has a near-zero
+//    spread, so B2R sends every tuned value back into that sliver — with random behaviours only the
+//    iterative loop cannot leave the random region.
+//  kBounds: each parameter mapped linearly between the platforms' bounds (the robust mapping with
+//    both sides uniform over their bounds): exact inverse and never degenerate, but blind to the
+//    platforms' different scales (swarm size, arena, spacing), so radii come out too small for three
+//    Spheros in a 2 m arena.
+enum class ConfigurationTransfer { kAlgorithm1, kBounds };
+std::string_view ConfigurationTransferName(ConfigurationTransfer c);  // "bounds" / "algorithm1"
+std::optional<ConfigurationTransfer> ConfigurationTransferFromName(std::string_view name);
+
 struct LibraryOptions {
   TransferOptions transfer;
+  ConfigurationTransfer configuration = ConfigurationTransfer::kAlgorithm1;
   FeatureView view = FeatureView::kRecognition;
   SourceBalance balance = SourceBalance::kClassBalanced;
 };
@@ -68,6 +83,7 @@ struct TransferLibrary {
 // Algorithm 1 in both directions on the boid statistics and the robot data: needs at least one
 // behaviour with telemetry.
 Result<TransferLibrary> BuildLibrary(const SourceStatistics& source, const RobotDataset& robot,
-                                     std::string platform, const LibraryOptions& options);
+                                     const PlatformDescription& platform, const LibraryOptions& options,
+                                     const PlatformDescription& boids = BoidPlatform());
 
 }  // namespace comot

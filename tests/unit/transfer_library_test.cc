@@ -31,6 +31,11 @@ const SourceStatistics& SmallSource() {
   return stats;
 }
 
+const PlatformDescription& Sphero() {
+  static const PlatformDescription d = SpheroSwarm().description();
+  return d;
+}
+
 const KnowledgeBase& BundledKb() {
   static const KnowledgeBase kb = *KnowledgeBase::FromJson(embedded::KnowledgeBaseJson());
   return kb;
@@ -104,10 +109,13 @@ TEST(TransferLibrary, RobotToBoidsAndBackReturnsTheConfigurationWithinOnePercent
   // boundary; every other one comes back within 1 % of its range.
   const PlatformDescription sphero = SpheroSwarm().description();
   const PlatformDescription boids = BoidPlatform();
-  for (TransferMode mode : {TransferMode::kRobust, TransferMode::kPaper}) {
+  for (auto [configuration, mode] : {std::pair{ConfigurationTransfer::kBounds, TransferMode::kRobust},
+                                     std::pair{ConfigurationTransfer::kAlgorithm1, TransferMode::kRobust},
+                                     std::pair{ConfigurationTransfer::kAlgorithm1, TransferMode::kPaper}}) {
     LibraryOptions options;
     options.transfer.mode = mode;
-    Result<TransferLibrary> lib = BuildLibrary(SmallSource(), SpheroOneShotData(), "spherobolt", options);
+    options.configuration = configuration;
+    Result<TransferLibrary> lib = BuildLibrary(SmallSource(), SpheroOneShotData(), Sphero(), options);
     ASSERT_TRUE(lib.ok()) << lib.status().message();
     int round_tripped = 0, clamped = 0;
     for (const RobotBehaviour& b : SpheroOneShotData().behaviours) {
@@ -120,6 +128,10 @@ TEST(TransferLibrary, RobotToBoidsAndBackReturnsTheConfigurationWithinOnePercent
         const double v = boid.values[p];
         const bool on_boundary = v == boids.bounds[p].min || v == boids.bounds[p].max ||
                                  (mode == TransferMode::kRobust && (v == source.min || v == source.max));
+        // The bounds mapping is onto: nothing is ever clamped.
+        if (configuration == ConfigurationTransfer::kBounds) {
+          EXPECT_NEAR(unit_back.values[p], unit.values[p], 1e-9);
+        }
         if (std::fabs(unit_back.values[p] - unit.values[p]) <= 0.01) {
           ++round_tripped;
         } else {
@@ -129,6 +141,9 @@ TEST(TransferLibrary, RobotToBoidsAndBackReturnsTheConfigurationWithinOnePercent
       }
     }
     EXPECT_GT(round_tripped, 10 * clamped) << ModeName(mode);
+    if (configuration == ConfigurationTransfer::kBounds) {
+      EXPECT_EQ(clamped, 0);
+    }
   }
 }
 
@@ -136,7 +151,7 @@ TEST(TransferLibrary, SerialisationRoundTripsExactly) {
   LibraryOptions options;
   options.transfer.selection = SimilarFeature::kMaxKld;
   options.balance = SourceBalance::kRobotShare;
-  Result<TransferLibrary> lib = BuildLibrary(SmallSource(), SpheroOneShotData(), "spherobolt", options);
+  Result<TransferLibrary> lib = BuildLibrary(SmallSource(), SpheroOneShotData(), Sphero(), options);
   ASSERT_TRUE(lib.ok());
   const std::string json = lib->ToJson();
   Result<TransferLibrary> back = TransferLibrary::FromJson(json);
@@ -158,7 +173,7 @@ TEST(TransferLibrary, SerialisationRoundTripsExactly) {
 }
 
 TEST(TransferLibrary, MalformedDocumentsAreRejectedNamingTheField) {
-  Result<TransferLibrary> lib = BuildLibrary(SmallSource(), SpheroOneShotData(), "spherobolt", {});
+  Result<TransferLibrary> lib = BuildLibrary(SmallSource(), SpheroOneShotData(), Sphero(), {});
   ASSERT_TRUE(lib.ok());
   nlohmann::json json = nlohmann::json::parse(lib->ToJson());
   json["mode"] = "quadratic";
@@ -173,23 +188,23 @@ TEST(TransferLibrary, MalformedDocumentsAreRejectedNamingTheField) {
 }
 
 TEST(TransferLibrary, RejectsDataItCannotBuildFrom) {
-  EXPECT_THAT(BuildLibrary(SmallSource(), RobotDataset{}, "x", {}).status().message(), HasSubstr("no robot behaviours"));
+  EXPECT_THAT(BuildLibrary(SmallSource(), RobotDataset{}, Sphero(), {}).status().message(), HasSubstr("no robot behaviours"));
   RobotDataset silent;
   silent.behaviours.push_back({"SR1", false, SpheroPresets("random")[0].params, {}});
-  EXPECT_THAT(BuildLibrary(SmallSource(), silent, "x", {}).status().message(), HasSubstr("'SR1' has no telemetry"));
+  EXPECT_THAT(BuildLibrary(SmallSource(), silent, Sphero(), {}).status().message(), HasSubstr("'SR1' has no telemetry"));
   RobotDataset broken = SpheroOneShotData();
   broken.behaviours[0].raw_rows[5] = NAN;
-  EXPECT_THAT(BuildLibrary(SmallSource(), broken, "x", {}).status().message(), HasSubstr("not finite"));
+  EXPECT_THAT(BuildLibrary(SmallSource(), broken, Sphero(), {}).status().message(), HasSubstr("not finite"));
 }
 
 TEST(TransferLibrary, ALibraryOfAnotherViewCannotFeedTheKnowledgeBase) {
   LibraryOptions options;
   options.view = FeatureView::kRecognition7;
-  Result<TransferLibrary> lib = BuildLibrary(SmallSource(), SpheroOneShotData(), "spherobolt", options);
+  Result<TransferLibrary> lib = BuildLibrary(SmallSource(), SpheroOneShotData(), Sphero(), options);
   ASSERT_TRUE(lib.ok());
   EXPECT_EQ(CheckCompatible(BundledKb(), &*lib).code(), Status::Code::kFailedPrecondition);
   options.view = FeatureView::kRaw12;
-  Result<TransferLibrary> raw = BuildLibrary(SmallSource(), SpheroOneShotData(), "spherobolt", options);
+  Result<TransferLibrary> raw = BuildLibrary(SmallSource(), SpheroOneShotData(), Sphero(), options);
   ASSERT_TRUE(raw.ok());
   EXPECT_TRUE(CheckCompatible(BundledKb(), &*raw).ok());
   const double f = RobotStructuredFraction(SpheroOneShotData().behaviours[0].raw_rows, BundledKb(), &*raw);
@@ -211,7 +226,7 @@ TEST(LibraryGrowth, TheIterativeLoopTerminatesBalancedAndStoresEveryVersion) {
   std::vector<int> collective_counts;
   const TunerFactory comot = [&](uint64_t) { return std::make_unique<ComotTuner>(policy); };
   Result<GrowthResult> grown = GrowLibrary(
-      SmallSource(), *initial, "spherobolt", SpheroSwarm().description(), run, comot, kb, spec,
+      SmallSource(), *initial, Sphero(), run, comot, kb, spec,
       [&](const GrowthIteration& it, const RobotDataset& data) {
         stored.push_back(it.iteration);
         collective_counts.push_back(it.library.collective_behaviours);
@@ -233,7 +248,7 @@ TEST(LibraryGrowth, TheIterativeLoopTerminatesBalancedAndStoresEveryVersion) {
 
   // A failing store (a cancelled job) stops the loop at once and its status comes back.
   int calls = 0;
-  Result<GrowthResult> cancelled = GrowLibrary(SmallSource(), *initial, "spherobolt", SpheroSwarm().description(), run,
+  Result<GrowthResult> cancelled = GrowLibrary(SmallSource(), *initial, Sphero(), run,
                                                comot, kb, spec, [&](const GrowthIteration& it, const RobotDataset&) {
                                                  ++calls;
                                                  return it.iteration == 1 ? Status::Cancelled("job cancelled")
@@ -249,8 +264,7 @@ TEST(LibraryGrowth, NeedsRandomBehavioursToStartFrom) {
     if (b.collective) only_collective.behaviours.push_back(b);
   }
   const TunerFactory untuned = [](uint64_t) { return std::make_unique<UntunedTuner>(); };
-  Result<GrowthResult> r = GrowLibrary(SmallSource(), only_collective, "spherobolt", SpheroSwarm().description(),
-                                       SpheroRunner(), untuned, BundledKb(), {},
+  Result<GrowthResult> r = GrowLibrary(SmallSource(), only_collective, Sphero(), SpheroRunner(), untuned, BundledKb(), {},
                                        [](const GrowthIteration&, const RobotDataset&) { return Status::Ok(); });
   EXPECT_THAT(r.status().message(), HasSubstr("at least one random behaviour"));
 }

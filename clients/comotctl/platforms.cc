@@ -1,0 +1,57 @@
+#include "clients/comotctl/platforms.h"
+
+#include <cmath>
+
+#include "clients/comotctl/cli_support.h"
+#include "engine/boids/boid_swarm_platform.h"
+#include "engine/common/rng.h"
+#include "robot_gateways/sphero/sphero_swarm.h"
+#ifdef COMOT_WITH_PIONEER
+#include "robot_gateways/pioneer_sim/pioneer_swarm.h"
+#endif
+
+namespace comot::cli {
+
+const std::vector<std::string>& PlatformNames() {
+#ifdef COMOT_WITH_PIONEER
+  static const std::vector<std::string> names = {"boids", "pioneer", "sphero"};
+#else
+  static const std::vector<std::string> names = {"boids", "sphero"};
+#endif
+  return names;
+}
+
+std::unique_ptr<SwarmPlatform> MakePlatform(const std::string& name) {
+  if (name == "boids") return std::make_unique<BoidSwarmPlatform>();
+  if (name == "sphero" || name == "spherobolt") return std::make_unique<SpheroSwarm>();
+#ifdef COMOT_WITH_PIONEER
+  if (name == "pioneer" || name == "pioneer3dx") return std::make_unique<PioneerSwarm>();
+  throw CommandError("unknown platform '" + name + "' (known: boids, pioneer, sphero)", 2);
+#else
+  throw CommandError("unknown platform '" + name + "' (known: boids, sphero; this build has no Bullet gateways)", 2);
+#endif
+}
+
+std::vector<Preset> PlatformPresets(const PlatformDescription& platform, const std::string& intent) {
+  std::vector<Preset> out;
+  for (const Preset& p : BundledPresets()) {
+    if (p.platform == platform.name && (intent.empty() || p.intent == intent)) out.push_back(p);
+  }
+  return out;
+}
+
+int TicksFor(const PlatformDescription& platform, double seconds) {
+  const double tick = platform.tick_seconds > 0 ? platform.tick_seconds : 1.0;
+  return std::max(1, static_cast<int>(std::lround(seconds / tick)));
+}
+
+RunOnPlatform SimulationRunner(std::shared_ptr<SwarmPlatform> platform, uint64_t seed) {
+  auto runs = std::make_shared<uint64_t>(0);
+  return [platform = std::move(platform), runs, seed](const SwarmParams& params, int ticks) -> Result<Trajectory> {
+    COMOT_RETURN_IF_ERROR(Validate(platform->description(), params));
+    platform->Reset(Rng::Derive(seed, (*runs)++).Next());
+    return platform->Run(params, ticks);
+  };
+}
+
+}  // namespace comot::cli

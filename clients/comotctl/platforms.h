@@ -1,0 +1,28 @@
+// The platform simulations comotctl drives, by name, and how a command runs configurations on them.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/platform/presets.h"
+#include "engine/platform/swarm_platform.h"
+
+namespace comot::cli {
+
+// boids, pioneer (when built with the Bullet gateways) and sphero.
+const std::vector<std::string>& PlatformNames();
+// Accepts the short names above and the platforms' own (pioneer3dx, spherobolt).
+std::unique_ptr<SwarmPlatform> MakePlatform(const std::string& name);
+
+// The bundled presets of a platform whose intent is `intent` ("" for all), in file order.
+std::vector<Preset> PlatformPresets(const PlatformDescription& platform, const std::string& intent = "");
+
+// Control ticks in `seconds` of platform time (a boid tick is one step).
+int TicksFor(const PlatformDescription& platform, double seconds);
+
+// Runs configurations on `platform`, each from a fresh placement seeded by `seed` and the run's
+// number, so a command's runs are reproducible and independent.
+RunOnPlatform SimulationRunner(std::shared_ptr<SwarmPlatform> platform, uint64_t seed);
+
+}  // namespace comot::cli
