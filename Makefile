@@ -8,7 +8,7 @@ DEBIAN_PACKAGES := cmake make g++ pkg-config libeigen3-dev nlohmann-json3-dev li
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 COMOTCTL := $(BUILD_DIR)/clients/comotctl/comotctl
 
-.PHONY: deps build run test bench knowledge-base policy source-statistics comot-report clean
+.PHONY: deps build run test bench knowledge-base policy source-statistics comot-report paper clean
 
 deps:
 	@missing=$$(for p in $(DEBIAN_PACKAGES); do \
@@ -53,6 +53,11 @@ source-statistics: build
 # Evaluates untuned, random search, hill-climbing and CoMoT on 200 held-out starts: docs/comot.md.
 comot-report: build
 	$(COMOTCTL) policy evaluate --report docs/comot.md
+
+# The paper's experiments (Fig. 6–9, Tables 3–4, timings) on both platform simulations, 5 seeds:
+# docs/results.md with its figures.
+paper: build
+	$(COMOTCTL) paper --out docs/results.md
 
 clean:
 	rm -rf $(BUILD_DIR)
