@@ -16,3 +16,7 @@ comot_warnings(knowledge_base_bench)
 add_executable(tuning_bench tuning_bench.cc)
 target_link_libraries(tuning_bench PRIVATE comot_engine comot_bundled_data)
 comot_warnings(tuning_bench)
+
+add_executable(transfer_bench transfer_bench.cc)
+target_link_libraries(transfer_bench PRIVATE comot_engine comot_bundled_data comot_sphero)
+comot_warnings(transfer_bench)

@@ -7,4 +7,5 @@ build=${1:-build}
 "$build/bench/sphero_sim_bench"
 "$build/robot_gateways/pioneer_sim/pioneer_sim_bench"
 "$build/bench/tuning_bench"
+"$build/bench/transfer_bench"
 "$build/bench/knowledge_base_bench"

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <string>
 
+#include "bench/percentile.h"
 #include "data/bundled_data.h"
 #include "engine/platform/param_sampling.h"
 #include "engine/tuning/comot_policy.h"
@@ -17,15 +18,11 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double Percentile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  return v[static_cast<size_t>(q * static_cast<double>(v.size() - 1))];
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
   using namespace comot;
+  using bench::Percentile;
   int starts = 500;
   if (argc == 3 && std::string(argv[1]) == "--starts") starts = std::atoi(argv[2]);
   Result<KnowledgeBase> kb = KnowledgeBase::FromJson(embedded::KnowledgeBaseJson());

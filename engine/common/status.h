@@ -55,6 +55,8 @@ class Result {
   const T* operator->() const { return &*value_; }
   T& operator*() & { return *value_; }
   const T& operator*() const& { return *value_; }
+  // By value on a temporary, so `for (auto& x : *Parse(...))` does not iterate a destroyed Result.
+  T operator*() && { return std::move(*value_); }
 
  private:
   std::optional<T> value_;
