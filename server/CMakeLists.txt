@@ -1,0 +1,64 @@
+# comotd's front-end infrastructure: HTTP/JSON routing on civetweb, the gRPC server, auth, metrics,
+# options and signals. The service core and comotd's main build on comot_server_infra.
+
+set(CMAKE_FIND_PACKAGE_TARGETS_GLOBAL ON)
+find_package(prometheus-cpp CONFIG REQUIRED)
+find_package(civetweb CONFIG REQUIRED)
+find_package(OpenSSL REQUIRED)
+find_package(spdlog REQUIRED)
+
+# Loaded at run time for HTTPS; see civetweb_openssl_shim.cc for why its SONAME is libssl.so.
+add_library(comot_civetweb_openssl MODULE civetweb_openssl_shim.cc)
+target_link_libraries(comot_civetweb_openssl PRIVATE OpenSSL::SSL)
+# civetweb's dlsym() finds OpenSSL's functions through this library's dependency on libssl.so.3.
+target_link_options(comot_civetweb_openssl PRIVATE -Wl,-soname,libssl.so -Wl,--no-as-needed)
+comot_warnings(comot_civetweb_openssl)
+
+add_library(comot_server_infra STATIC
+  auth.cc
+  civetweb_tls.cc
+  grpc_metrics_interceptor.cc
+  grpc_server.cc
+  http_router.cc
+  http_server.cc
+  message_fields.cc
+  metrics.cc
+  operational_routes.cc
+  proto_json.cc
+  server_options.cc
+  signals.cc
+  status_codes.cc
+)
+target_include_directories(comot_server_infra PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(comot_server_infra
+  PUBLIC gRPC::grpc++ protobuf::libprotobuf prometheus-cpp::core CLI11::CLI11
+  PRIVATE gRPC::grpc++_reflection civetweb::civetweb OpenSSL::SSL spdlog::spdlog nlohmann_json::nlohmann_json
+          ${CMAKE_DL_LIBS})
+target_compile_definitions(comot_server_infra PRIVATE
+  COMOT_CIVETWEB_OPENSSL_SHIM="$<TARGET_FILE:comot_civetweb_openssl>")
+add_dependencies(comot_server_infra comot_civetweb_openssl)
+comot_warnings(comot_server_infra)
+
+if(COMOT_BUILD_TESTS)
+  # A blocking HTTP/1.1 client (plain and TLS) and a generic gRPC caller for the loopback tests.
+  add_library(comot_server_test_support STATIC test_http_client.cc test_grpc_client.cc)
+  target_link_libraries(comot_server_test_support PUBLIC comot_server_infra PRIVATE OpenSSL::SSL)
+  comot_warnings(comot_server_test_support)
+
+  function(comot_server_test name)
+    add_executable(${name} ${name}.cc)
+    target_link_libraries(${name} PRIVATE comot_server_infra comot_server_test_support comot_proto
+                          GTest::gtest_main)
+    target_compile_definitions(${name} PRIVATE COMOT_SERVER_TESTDATA="${CMAKE_CURRENT_SOURCE_DIR}/testdata")
+    comot_warnings(${name})
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 30)
+  endfunction()
+
+  comot_server_test(proto_json_test)
+  comot_server_test(message_fields_test)
+  comot_server_test(auth_test)
+  comot_server_test(http_server_test)
+  comot_server_test(grpc_server_test)
+  comot_server_test(server_options_test)
+  comot_server_test(signals_test)
+endif()

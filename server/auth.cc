@@ -1,0 +1,98 @@
+#include "server/auth.h"
+
+#include <sys/stat.h>
+
+#include <cctype>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include <spdlog/spdlog.h>
+
+namespace comot::server {
+namespace {
+
+std::string_view Trim(std::string_view s) {
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
+  while (!s.empty() && std::isspace(static_cast<unsigned char>(s.back()))) s.remove_suffix(1);
+  return s;
+}
+
+bool StartsWithIgnoringCase(std::string_view s, std::string_view prefix) {
+  if (s.size() < prefix.size()) return false;
+  for (size_t i = 0; i < prefix.size(); ++i) {
+    if (std::tolower(static_cast<unsigned char>(s[i])) != std::tolower(static_cast<unsigned char>(prefix[i]))) {
+      return false;
+    }
+  }
+  return true;
+}
+
+grpc::Status Unauthenticated(std::string message) {
+  return grpc::Status(grpc::StatusCode::UNAUTHENTICATED, std::move(message));
+}
+
+}  // namespace
+
+Result<Authenticator> Authenticator::Load(const std::string& token_file, bool allow_anonymous_reads) {
+  if (token_file.empty()) {
+    const char* env = std::getenv("COMOT_TOKEN");
+    return Authenticator(env == nullptr ? "" : std::string(Trim(env)), allow_anonymous_reads);
+  }
+  std::ifstream in(token_file, std::ios::binary);
+  if (!in) return Status::InvalidArgument("cannot read token file " + token_file);
+  std::ostringstream contents;
+  contents << in.rdbuf();
+  const std::string_view token = Trim(contents.view());
+  if (token.empty()) return Status::InvalidArgument("token file " + token_file + " is empty");
+  struct stat info {};
+  if (::stat(token_file.c_str(), &info) == 0 && (info.st_mode & (S_IRWXG | S_IRWXO)) != 0) {
+    spdlog::warn("token file {} is accessible to other users; chmod 600 it", token_file);
+  }
+  return Authenticator(std::string(token), allow_anonymous_reads);
+}
+
+grpc::Status Authenticator::Check(Access access, std::string_view authorization) const {
+  if (access == Access::kOpen || (access == Access::kRead && allow_anonymous_reads_)) {
+    return grpc::Status::OK;
+  }
+  const std::string need =
+      access == Access::kMutate
+          ? "this call changes server state and needs a bearer token"
+          : "this server needs a bearer token for reads too (it runs without --allow-anonymous-reads)";
+  if (!has_token()) {
+    return Unauthenticated(need + ", but none is configured on the server (start it with --token-file "
+                                  "or COMOT_TOKEN)");
+  }
+  if (Trim(authorization).empty()) {
+    return Unauthenticated(need + ": send the header 'authorization: Bearer <token>'");
+  }
+  constexpr std::string_view kScheme = "bearer ";
+  if (!StartsWithIgnoringCase(authorization, kScheme)) {
+    return Unauthenticated("the authorization header must have the form 'Bearer <token>'");
+  }
+  if (!ConstantTimeEquals(Trim(authorization.substr(kScheme.size())), token_)) {
+    return Unauthenticated("invalid bearer token");
+  }
+  return grpc::Status::OK;
+}
+
+grpc::Status Authenticator::Check(Access access, const grpc::ServerContext& context) const {
+  const auto& metadata = context.client_metadata();
+  const auto it = metadata.find("authorization");
+  const std::string_view authorization =
+      it == metadata.end() ? std::string_view() : std::string_view(it->second.data(), it->second.size());
+  return Check(access, authorization);
+}
+
+bool ConstantTimeEquals(std::string_view a, std::string_view b) {
+  // Walks all of b whatever a holds; the lengths enter the result, not the control flow.
+  unsigned char difference = a.size() == b.size() ? 0 : 1;
+  for (size_t i = 0; i < b.size(); ++i) {
+    const unsigned char x = i < a.size() ? static_cast<unsigned char>(a[i]) : 0;
+    difference |= static_cast<unsigned char>(x ^ static_cast<unsigned char>(b[i]));
+  }
+  return difference == 0;
+}
+
+}  // namespace comot::server
