@@ -15,6 +15,7 @@ add_library(comot_storage STATIC
   store_library.cc
   store_platforms.cc
   store_telemetry.cc
+  store_transaction.cc
   transaction.cc
   validation.cc
 )
@@ -36,6 +37,7 @@ if(COMOT_BUILD_TESTS)
   comot_storage_test(store_telemetry_test)
   comot_storage_test(store_library_test)
   comot_storage_test(store_jobs_test)
+  comot_storage_test(store_transaction_test)
   target_link_libraries(store_test PRIVATE comot_bundled_data)
 endif()
 

@@ -26,6 +26,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -65,6 +66,8 @@ struct SeedPlatform {
   std::string presets_json;
   std::vector<Preset> presets;
 };
+
+class StoreTransaction;  // storage/store_transaction.h
 
 class Store {
  public:
@@ -147,7 +150,16 @@ class Store {
   Result<bool> PutArtefact(ArtefactRecord artefact);
   Result<ArtefactRecord> GetArtefact(std::string_view name);  // NOT_FOUND
 
+  // --- Several changes as one ------------------------------------------------------------------
+  // Runs `body` in one transaction over StoreTransaction's operations, for changes that span the
+  // calls above (a growth step stores a behaviour, its windows, a library version, a growth row and
+  // the job's progress): when `body` returns OK everything it did is committed together; when it or
+  // any write fails, nothing is. `body` must not call the Store itself (the store's mutex is held).
+  Status Transact(const std::function<Status(StoreTransaction&)>& body);
+
  private:
+  friend class StoreTransaction;
+
   Store(Database database, StoreOptions options) : database_(std::move(database)), options_(std::move(options)) {}
 
   std::int64_t Now() const { return options_.clock(); }
@@ -156,9 +168,14 @@ class Store {
   Status RequirePlatformLocked(std::string_view name);
   Result<PlatformRecord> InsertPlatformLocked(PlatformRecord platform);
   Result<BehaviourRecord> InsertBehaviourLocked(BehaviourRecord behaviour);
+  Result<std::optional<BehaviourRecord>> FindBehaviourByParamsLocked(std::string_view platform,
+                                                                     const SwarmParams& params);
   Result<WindowAck> StoreWindowLocked(const TelemetryWindow& window);
   Result<int> InsertLibraryVersionLocked(LibraryVersionRecord version);
   Status ActivateLocked(std::string_view platform, int version);
+  Result<int> InsertAndActivateLibraryVersionLocked(LibraryVersionRecord version);
+  Result<GrowthRecord> AppendGrowthLocked(GrowthRecord entry);
+  Result<JobRecord> UpdateJobLocked(std::string_view id, const JobUpdate& update);
   Result<JobRecord> GetJobLocked(std::string_view id);
 
   std::mutex mutex_;

@@ -75,29 +75,37 @@ Result<JobRecord> Store::CreateJob(const JobSpec& spec) {
   return job;
 }
 
+Result<JobRecord> Store::UpdateJobLocked(std::string_view id, const JobUpdate& update) {
+  if (Status s = ValidateUpdate(update); !s.ok()) return s;
+  Result<JobRecord> current = GetJobLocked(id);
+  if (!current.ok()) return current.status();
+  if (IsFinal(current->state)) {
+    return Status::FailedPrecondition("job '" + std::string(id) + "' has already " +
+                                      (current->state == "cancelled" ? "been cancelled" : current->state) +
+                                      " and can no longer change");
+  }
+  JobRecord job = std::move(*current);
+  if (update.state) job.state = *update.state;
+  if (update.progress) job.progress = *update.progress;
+  if (update.message) job.message = *update.message;
+  if (update.result_json) job.result_json = *update.result_json;
+  job.updated_at_ms = Now();
+  Result<Statement> write = database_.Prepare(
+      "UPDATE jobs SET state = ?, progress = ?, message = ?, result_json = ?, updated_at = ? WHERE id = ?");
+  if (!write.ok()) return write.status();
+  write->BindAll(job.state, job.progress, job.message, job.result_json, job.updated_at_ms, job.id);
+  if (Status s = write->Run(); !s.ok()) return s;
+  return job;
+}
+
 Result<JobRecord> Store::UpdateJob(std::string_view id, const JobUpdate& update) {
   std::lock_guard lock(mutex_);
-  if (Status s = ValidateUpdate(update); !s.ok()) return s;
   JobRecord job;
   Status status = InTransaction(database_, [&]() -> Status {
-    Result<JobRecord> current = GetJobLocked(id);
-    if (!current.ok()) return current.status();
-    if (IsFinal(current->state)) {
-      return Status::FailedPrecondition("job '" + std::string(id) + "' has already " +
-                                        (current->state == "cancelled" ? "been cancelled" : current->state) +
-                                        " and can no longer change");
-    }
-    job = std::move(*current);
-    if (update.state) job.state = *update.state;
-    if (update.progress) job.progress = *update.progress;
-    if (update.message) job.message = *update.message;
-    if (update.result_json) job.result_json = *update.result_json;
-    job.updated_at_ms = Now();
-    Result<Statement> write = database_.Prepare(
-        "UPDATE jobs SET state = ?, progress = ?, message = ?, result_json = ?, updated_at = ? WHERE id = ?");
-    if (!write.ok()) return write.status();
-    write->BindAll(job.state, job.progress, job.message, job.result_json, job.updated_at_ms, job.id);
-    return write->Run();
+    Result<JobRecord> updated = UpdateJobLocked(id, update);
+    if (!updated.ok()) return updated.status();
+    job = std::move(*updated);
+    return Status::Ok();
   });
   if (!status.ok()) return status;
   return job;

@@ -121,15 +121,22 @@ Result<int> Store::AddLibraryVersion(LibraryVersionRecord version) {
   return number;
 }
 
+Result<int> Store::InsertAndActivateLibraryVersionLocked(LibraryVersionRecord version) {
+  const std::string platform = version.platform;
+  Result<int> added = InsertLibraryVersionLocked(std::move(version));
+  if (!added.ok()) return added.status();
+  if (Status s = ActivateLocked(platform, *added); !s.ok()) return s;
+  return *added;
+}
+
 Result<int> Store::AddLibraryVersionAndActivate(LibraryVersionRecord version) {
   std::lock_guard lock(mutex_);
   int number = 0;
   Status status = InTransaction(database_, [&]() -> Status {
-    const std::string platform = version.platform;
-    Result<int> added = InsertLibraryVersionLocked(std::move(version));
+    Result<int> added = InsertAndActivateLibraryVersionLocked(std::move(version));
     if (!added.ok()) return added.status();
     number = *added;
-    return ActivateLocked(platform, number);
+    return Status::Ok();
   });
   if (!status.ok()) return status;
   return number;
@@ -183,6 +190,10 @@ Result<std::optional<int>> Store::ActiveVersion(std::string_view platform) {
 
 Result<GrowthRecord> Store::AppendGrowth(GrowthRecord entry) {
   std::lock_guard lock(mutex_);
+  return AppendGrowthLocked(std::move(entry));
+}
+
+Result<GrowthRecord> Store::AppendGrowthLocked(GrowthRecord entry) {
   if (entry.iteration < 0) return Status::InvalidArgument("iteration must not be negative");
   if (Status s = ValidateCounts(entry.random_count, entry.collective_count); !s.ok()) return s;
   if (Status s = RequirePlatformLocked(entry.platform); !s.ok()) return s;

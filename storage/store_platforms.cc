@@ -118,6 +118,24 @@ Result<BehaviourRecord> Store::InsertBehaviourLocked(BehaviourRecord behaviour) 
   return behaviour;
 }
 
+Result<std::optional<BehaviourRecord>> Store::FindBehaviourByParamsLocked(std::string_view platform,
+                                                                          const SwarmParams& params) {
+  if (Status s = RequirePlatformLocked(platform); !s.ok()) return s;
+  Result<Statement> query = database_.Prepare(
+      "SELECT " + std::string(kBehaviourColumns) +
+      " FROM behaviours WHERE platform = ? AND ws = ? AND wa = ? AND wc = ? AND vmax = ? AND vmin = ? AND rs = ? "
+      "AND rc = ? AND ra = ? AND ps = ? AND pc = ? AND pa = ? ORDER BY id LIMIT 1");
+  if (!query.ok()) return query.status();
+  query->BindAll(platform);
+  for (int i = 0; i < kParamCount; ++i) {
+    query->Bind(2 + i, params.values[static_cast<std::size_t>(i)]);
+  }
+  Result<bool> found = query->Step();
+  if (!found.ok()) return found.status();
+  if (!*found) return std::optional<BehaviourRecord>();
+  return std::optional<BehaviourRecord>(ReadBehaviour(*query));
+}
+
 Result<BehaviourRecord> Store::AddBehaviour(BehaviourRecord behaviour) {
   std::lock_guard lock(mutex_);
   return InsertBehaviourLocked(std::move(behaviour));
