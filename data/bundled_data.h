@@ -7,6 +7,7 @@
 namespace comot::embedded {
 
 std::string_view PresetsJson();
+std::string_view PlatformsJson();  // the robot platforms' descriptions (engine/platform/platform_json.h)
 std::string_view KnowledgeBaseJson();
 std::string_view PolicyJson();
 std::string_view SourceStatisticsJson();

@@ -9,6 +9,7 @@ add_library(comot_engine STATIC
   features/temporal_features.cc
   platform/param_sampling.cc
   platform/platform_description.cc
+  platform/platform_json.cc
   platform/presets.cc
   platform/swarm_params.cc
   platform/trajectory_features.cc

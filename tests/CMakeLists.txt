@@ -22,6 +22,8 @@ comot_unit_test(coverage_test)
 comot_unit_test(transfer_test)
 comot_unit_test(transfer_library_test)
 target_link_libraries(transfer_library_test PRIVATE comot_sphero comot_bundled_data)
+comot_unit_test(platform_json_test)
+target_link_libraries(platform_json_test PRIVATE comot_sphero comot_bundled_data)
 
 add_test(NAME comotctl_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/comotctl_test.sh $<TARGET_FILE:comotctl>)
 set_tests_properties(comotctl_cli PROPERTIES TIMEOUT 300)

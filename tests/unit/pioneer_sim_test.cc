@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "data/bundled_data.h"
+#include "engine/platform/platform_json.h"
 #include "engine/platform/presets.h"
 #include "robot_gateways/pioneer_sim/differential_drive.h"
 #include "robot_gateways/pioneer_sim/pioneer_swarm.h"
@@ -153,6 +154,13 @@ TEST(PioneerPlatform, DescribesEightRobotsInATwentyMetreArena) {
       EXPECT_TRUE(Validate(p, preset.params).ok()) << preset.name;
     }
   }
+}
+
+TEST(PioneerPlatform, TheBundledDescriptionIsThisOne) {
+  Result<std::vector<PlatformDescription>> bundled = ParsePlatforms(embedded::PlatformsJson());
+  ASSERT_TRUE(bundled.ok()) << bundled.status().message();
+  ASSERT_FALSE(bundled->empty());
+  EXPECT_EQ(PlatformToJsonText(bundled->front()), PlatformToJsonText(PioneerPlatform()));
 }
 
 TEST(PioneerSwarm, ResetPlacesRobotsApartFromWallsAndEachOtherAtRest) {
