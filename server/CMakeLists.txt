@@ -1,3 +1,4 @@
+add_subdirectory(core)
 # comotd's front-end infrastructure: HTTP/JSON routing on civetweb, the gRPC server, auth, metrics,
 # options and signals. The service core and comotd's main build on comot_server_infra.
 

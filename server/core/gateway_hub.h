@@ -1,0 +1,114 @@
+// GatewayHub: the connected gateways — processes that drive robots — and the runs the server asks
+// them for. A gateway registers (platform, robots, arena) and gets a GatewaySession; a growth job
+// calls Run, which hands a RunJob to a connected gateway of the platform and waits for its frames.
+// It is the server's RunOnPlatform: the same engine loop that runs on a simulation offline runs on
+// real robots here.
+//
+// The session is what the GatewayService stream adapter drives: its writer thread blocks in
+// NextRunJob and sends each job; its reader thread reports CompleteRun or FailRun; when the stream
+// ends it calls Close (dropping the session does too). Everything is thread-safe; nothing here knows
+// gRPC.
+//
+// A run fails — and the job waiting on it with it — when the gateway reports failure, disconnects,
+// sends frames that break the telemetry rules, or takes longer than max(30 s, 3 × the run's robot
+// time). A second registration with the same gateway id replaces the first session (a reconnect).
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "engine/common/status.h"
+#include "engine/platform/swarm_platform.h"
+#include "server/core/platform_catalog.h"
+
+namespace comot {
+
+struct GatewayRegistration {
+  std::string gateway_id;  // stable across reconnects
+  std::string platform;
+  int robots = 0;  // must equal the platform's agent_count
+  double arena_width = 0.0;
+  double arena_height = 0.0;
+};
+
+// "Run this configuration for `ticks` control ticks from a fresh placement and send the frames."
+struct RunJob {
+  std::string run_id;  // names the run in CompleteRun / FailRun; set by the hub
+  std::string job_id;  // the job the run serves
+  SwarmParams params;  // platform units, within its bounds
+  int ticks = 0;
+  double tick_seconds = 0.0;
+  std::uint64_t seed = 0;  // placement of simulated robots; real ones ignore it
+};
+
+struct GatewayHubOptions {
+  std::chrono::milliseconds min_run_timeout{30'000};
+  double run_timeout_factor = 3.0;  // × ticks × tick_seconds
+};
+
+class GatewaySession {
+ public:
+  // Opaque (gateway_hub.cc): the hub's state, which a session shares so it may outlive the hub, and
+  // this gateway's connection within it.
+  struct Shared;
+  struct Connection;
+
+  GatewaySession(const GatewaySession&) = delete;
+  GatewaySession& operator=(const GatewaySession&) = delete;
+  ~GatewaySession();  // Close()
+
+  const GatewayRegistration& registration() const;
+
+  // The next run for this gateway, waiting up to `timeout`; none on timeout or once closed.
+  std::optional<RunJob> NextRunJob(std::chrono::milliseconds timeout);
+  // The frames of a finished run (normally one per tick). NOT_FOUND when this gateway has no such
+  // run waiting (it failed or timed out meanwhile); INVALID_ARGUMENT for frames that break the
+  // telemetry rules, which also fails the run.
+  Status CompleteRun(std::string_view run_id, std::vector<TrajectoryFrame> frames);
+  // The run failed on the gateway; NOT_FOUND as above.
+  Status FailRun(std::string_view run_id, std::string_view message);
+  // Disconnects: runs waiting on this gateway fail, and it takes no new ones.
+  void Close();
+  bool closed() const;
+
+ private:
+  friend class GatewayHub;
+  GatewaySession(std::shared_ptr<Shared> shared, std::shared_ptr<Connection> connection)
+      : shared_(std::move(shared)), connection_(std::move(connection)) {}
+
+  std::shared_ptr<Shared> shared_;
+  std::shared_ptr<Connection> connection_;
+};
+
+class GatewayHub {
+ public:
+  explicit GatewayHub(PlatformCatalog& platforms, GatewayHubOptions options = {});
+  ~GatewayHub();  // Shutdown()
+
+  // NOT_FOUND for an unknown platform; INVALID_ARGUMENT for a bad gateway id, a robot count other
+  // than the platform's agent_count, or a non-positive arena.
+  Result<std::shared_ptr<GatewaySession>> Register(GatewayRegistration registration);
+
+  std::vector<GatewayRegistration> ConnectedGateways() const;  // by gateway id
+  bool HasGateway(std::string_view platform) const;
+
+  // Runs `job` (run_id is assigned here) on the least busy connected gateway of `platform` and waits
+  // for its frames. FAILED_PRECONDITION when no gateway is connected, or the gateway fails, leaves
+  // or times out; CANCELLED once `cancelled` returns true (it is polled while waiting).
+  Result<Trajectory> Run(std::string_view platform, RunJob job, const std::function<bool()>& cancelled);
+
+  // Closes every session; later runs fail.
+  void Shutdown();
+
+ private:
+  PlatformCatalog& platforms_;
+  std::shared_ptr<GatewaySession::Shared> shared_;
+};
+
+}  // namespace comot

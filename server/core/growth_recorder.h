@@ -1,0 +1,53 @@
+// GrowthRecorder: where a growth job's engine loop (GrowLibrary) stores each iteration. One iteration
+// is one transaction — the tuned behaviour (origin "tuned", label "collective") with the telemetry of
+// its run, the rebuilt library as a new active version, a growth-history row and the job's progress
+// — so a crash, a cancelled job or a failed write leaves whole iterations only: every stored version
+// is one the loop completed, and the history never names a version that is not there.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "engine/common/status.h"
+#include "engine/transfer/library_growth.h"
+#include "server/core/core_observer.h"
+#include "storage/store.h"
+
+namespace comot {
+
+// The gateway id the job's own telemetry windows are stored under (sequence = iteration).
+std::string GrowthGatewayId(std::string_view job_id);
+
+struct GrowthJobContext {
+  std::string job_id;
+  PlatformDescription platform;
+  int planned_iterations = 0;                         // for progress: min(max_iterations, random behaviours)
+  std::map<std::string, std::int64_t> behaviour_ids;  // stored id of each initial behaviour, by name
+};
+
+class GrowthRecorder {
+ public:
+  // `on_job_changed` runs after each stored iteration (job watchers wake on it).
+  GrowthRecorder(Store& store, GrowthJobContext context, CoreObserver& observer, std::function<void()> on_job_changed)
+      : store_(store), context_(std::move(context)), observer_(observer), on_job_changed_(std::move(on_job_changed)) {}
+
+  // Stores one iteration; `tuned_run` is the run of the behaviour it added (unused for iteration 0).
+  Status Record(const GrowthIteration& iteration, const RobotDataset& data, const Trajectory& tuned_run);
+
+  std::optional<int> last_version() const { return last_version_; }
+  int iterations() const { return iterations_; }  // iterations after the initial library
+
+ private:
+  Store& store_;
+  const GrowthJobContext context_;
+  CoreObserver& observer_;
+  std::function<void()> on_job_changed_;
+  std::optional<int> last_version_;
+  int iterations_ = 0;
+};
+
+}  // namespace comot

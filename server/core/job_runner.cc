@@ -1,0 +1,269 @@
+#include "server/core/job_runner.h"
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "engine/common/rng.h"
+#include "engine/transfer/library_growth.h"
+#include "server/core/growth_recorder.h"
+#include "server/core/library_versions.h"
+#include "server/core/stored_robot_data.h"
+#include "server/core/telemetry_window.h"
+
+namespace comot {
+namespace {
+
+constexpr std::string_view kGrowKind = "grow";
+constexpr int kMaxGrowthIterations = 1000;
+
+bool IsFinal(std::string_view state) { return state == "succeeded" || state == "failed" || state == "cancelled"; }
+
+bool Differs(const JobRecord& a, const JobRecord& b) {
+  return a.state != b.state || a.progress != b.progress || a.message != b.message || a.result_json != b.result_json ||
+         a.updated_at_ms != b.updated_at_ms;
+}
+
+std::string SpecJson(const GrowthRequest& r, int ticks) {
+  return nlohmann::ordered_json{{"run_seconds", r.run_seconds},
+                                {"ticks_per_behaviour", ticks},
+                                {"max_iterations", r.max_iterations},
+                                {"tune_budget", r.tune_budget},
+                                {"seed", r.seed},
+                                {"configuration", ConfigurationTransferName(r.options.configuration)},
+                                {"mode", ModeName(r.options.transfer.mode)},
+                                {"selection", SelectionName(r.options.transfer.selection)},
+                                {"view", ViewName(r.options.view)},
+                                {"balance", BalanceName(r.options.balance)}}
+      .dump();
+}
+
+// Control ticks a run of `seconds` takes; one run must fit one telemetry window.
+Result<int> TicksFor(double seconds, const PlatformDescription& platform) {
+  if (!std::isfinite(seconds) || seconds <= 0.0)
+    return Status::InvalidArgument("run_seconds must be positive and finite");
+  const double ticks = std::round(seconds / platform.tick_seconds);
+  if (ticks < 1) {
+    return Status::InvalidArgument("run_seconds is shorter than one control tick of platform " + platform.name);
+  }
+  if (ticks > kMaxWindowFrames) {
+    return Status::InvalidArgument("run_seconds: " + std::to_string(static_cast<long long>(ticks)) +
+                                   " control ticks exceed the " + std::to_string(kMaxWindowFrames) +
+                                   " frames one run may report");
+  }
+  return static_cast<int>(ticks);
+}
+
+}  // namespace
+
+struct JobRunner::GrowthPlan {
+  std::string job_id;
+  PlatformDescription platform;
+  GrowthRequest request;
+  int ticks = 0;
+  StoredRobotData initial;
+};
+
+JobRunner::~JobRunner() { Shutdown(); }
+
+Result<JobRecord> JobRunner::StartGrowth(std::string_view platform, const GrowthRequest& request) {
+  Result<PlatformDescription> description = platforms_.Description(platform);
+  if (!description.ok()) return description.status();
+  COMOT_RETURN_IF_ERROR(ValidateLibraryOptions(request.options, artefacts_));
+  Result<int> ticks = TicksFor(request.run_seconds, *description);
+  if (!ticks.ok()) return ticks.status();
+  if (request.max_iterations < 1 || request.max_iterations > kMaxGrowthIterations) {
+    return Status::InvalidArgument("max_iterations must be within [1, " + std::to_string(kMaxGrowthIterations) + "]");
+  }
+  if (request.tune_budget < 1 || request.tune_budget > kMaxTuneBudget) {
+    return Status::InvalidArgument("tune_budget must be within [1, " + std::to_string(kMaxTuneBudget) + "]");
+  }
+  if (!gateways_.HasGateway(platform)) {
+    return Status::FailedPrecondition("no gateway connected for platform " + std::string(platform));
+  }
+  Result<StoredRobotData> initial = LoadStoredRobotData(store_, platform, BehaviourSelection::kRandomOnly);
+  if (!initial.ok()) return initial.status();
+  if (initial->data.behaviours.empty()) {
+    return Status::FailedPrecondition(
+        "platform " + std::string(platform) +
+        " has no behaviour labelled random with telemetry windows to grow a library from");
+  }
+
+  std::lock_guard lock(workers_mutex_);
+  if (shut_down_) return Status::FailedPrecondition("the server is shutting down");
+  JoinFinishedWorkersLocked();
+  for (const auto& [id, worker] : workers_) {
+    if (worker->platform == platform) {
+      return Status::FailedPrecondition("growth job " + id + " is already running for platform " +
+                                        std::string(platform));
+    }
+  }
+  Result<JobRecord> job =
+      store_.CreateJob({"", std::string(kGrowKind), std::string(platform), SpecJson(request, *ticks)});
+  if (!job.ok()) return job.status();
+  observer_.OnJobState(kGrowKind, "", job->state);
+
+  auto plan =
+      std::make_unique<GrowthPlan>(GrowthPlan{job->id, std::move(*description), request, *ticks, std::move(*initial)});
+  auto worker = std::make_unique<Worker>();
+  worker->platform = std::string(platform);
+  Worker& w = *worker;
+  w.thread = std::thread([this, plan = std::move(plan), &w] {
+    RunGrowth(*plan, w);
+    w.done = true;
+  });
+  workers_.emplace(job->id, std::move(worker));
+  return job;
+}
+
+void JobRunner::RunGrowth(const GrowthPlan& plan, Worker& worker) {
+  const std::string& id = plan.job_id;
+  const std::string& platform = plan.platform.name;
+  JobUpdate running;
+  running.state = "running";
+  running.message = "growing from " + std::to_string(plan.initial.data.behaviours.size()) + " random behaviours";
+  UpdateJob(id, running, "queued");
+
+  GrowthJobContext context{
+      id, plan.platform, std::min(plan.request.max_iterations, plan.initial.data.random_count()), {}};
+  for (size_t i = 0; i < plan.initial.behaviour_ids.size(); ++i) {
+    context.behaviour_ids.emplace(plan.initial.data.behaviours[i].name, plan.initial.behaviour_ids[i]);
+  }
+  GrowthRecorder recorder(store_, std::move(context), observer_, [this] { NotifyJobChanged(); });
+
+  // Robot placements: their own stream of the job's seed (GrowLibrary derives tuning seeds from it).
+  Rng placements = Rng::Derive(plan.request.seed, 0);
+  Trajectory tuned_run;  // the latest run, stored with the iteration it belongs to
+  const RunOnPlatform run = [&](const SwarmParams& params, int ticks) -> Result<Trajectory> {
+    Result<Trajectory> trajectory =
+        gateways_.Run(platform, {"", id, params, ticks, plan.platform.tick_seconds, placements.Next()},
+                      [&] { return worker.cancel.load(); });
+    if (trajectory.ok()) tuned_run = *trajectory;
+    return trajectory;
+  };
+  GrowthSpec spec;
+  spec.library = plan.request.options;
+  spec.tuning.budget = plan.request.tune_budget;
+  spec.ticks_per_behaviour = plan.ticks;
+  spec.max_iterations = plan.request.max_iterations;
+  spec.seed = plan.request.seed;
+  const TunerFactory comot = [&](uint64_t) { return std::make_unique<ComotTuner>(artefacts_.policy); };
+  const Result<GrowthResult> grown =
+      GrowLibrary(artefacts_.source_statistics, plan.initial.data, plan.platform, run, comot, artefacts_.knowledge_base,
+                  spec, [&](const GrowthIteration& iteration, const RobotDataset& data) -> Status {
+                    if (worker.cancel) return Status::Cancelled("job " + id + " was cancelled");
+                    return recorder.Record(iteration, data, tuned_run);
+                  });
+
+  nlohmann::json result = {
+      {"library_version", nullptr}, {"steps", recorder.iterations()}, {"balanced", grown.ok() && grown->balanced}};
+  if (recorder.last_version()) result["library_version"] = *recorder.last_version();
+  if (Result<PlatformInfo> info = platforms_.GetPlatform(platform); info.ok()) {
+    result["counts"] = {{"random", info->behaviours.random},
+                        {"collective", info->behaviours.collective},
+                        {"unlabelled", info->behaviours.unlabelled}};
+  }
+  const std::string after = " after " + std::to_string(recorder.iterations()) + " iterations";
+  JobUpdate final_update;
+  final_update.result_json = result.dump();
+  if (grown.ok()) {
+    final_update.state = "succeeded";
+    final_update.progress = 1.0;
+    final_update.message = (grown->balanced ? "balanced" : "stopped at max_iterations unbalanced") + after;
+  } else if (grown.status().code() == Status::Code::kCancelled) {
+    final_update.state = "cancelled";
+    final_update.message = "cancelled" + after;
+  } else {
+    final_update.state = "failed";
+    final_update.message = grown.status().message();
+  }
+  // A failure here leaves the job "running" in the store until the next start marks it failed; there
+  // is nobody left to report it to.
+  UpdateJob(id, final_update, "running");
+}
+
+Result<JobRecord> JobRunner::CancelJob(std::string_view id) {
+  Result<JobRecord> job = store_.GetJob(id);
+  if (!job.ok()) return job.status();
+  if (IsFinal(job->state)) {
+    return Status::FailedPrecondition("job " + std::string(id) + " has already " +
+                                      (job->state == "cancelled" ? "been cancelled" : job->state));
+  }
+  bool worker_running = false;
+  {
+    std::lock_guard lock(workers_mutex_);
+    if (auto it = workers_.find(std::string(id)); it != workers_.end() && !it->second->done) {
+      it->second->cancel = true;
+      worker_running = true;
+    }
+  }
+  // Without a worker nothing will finish the job, so it is cancelled here.
+  JobUpdate update;
+  update.message = worker_running ? "cancellation requested" : "cancelled";
+  if (!worker_running) update.state = "cancelled";
+  if (Status s = UpdateJob(job->id, update, worker_running ? "" : job->state);
+      !s.ok() && s.code() != Status::Code::kFailedPrecondition) {  // the worker may have finished meanwhile
+    return s;
+  }
+  return store_.GetJob(id);
+}
+
+Result<JobRecord> JobRunner::GetJob(std::string_view id) { return store_.GetJob(id); }
+
+Result<std::vector<JobRecord>> JobRunner::ListJobs(std::optional<std::string_view> state) {
+  return store_.ListJobs(state);
+}
+
+Result<JobRecord> JobRunner::WaitForJobChange(std::string_view id, const std::optional<JobRecord>& last_seen,
+                                              std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    std::uint64_t seen = 0;
+    {
+      std::lock_guard lock(change_mutex_);
+      seen = changes_;
+    }
+    Result<JobRecord> job = store_.GetJob(id);
+    if (!job.ok() || !last_seen || Differs(*job, *last_seen)) return job;
+    std::unique_lock lock(change_mutex_);
+    if (!job_changed_.wait_until(lock, deadline, [&] { return changes_ != seen; })) return job;
+  }
+}
+
+void JobRunner::Shutdown() {
+  std::map<std::string, std::unique_ptr<Worker>> workers;
+  {
+    std::lock_guard lock(workers_mutex_);
+    shut_down_ = true;
+    for (auto& [id, worker] : workers_) worker->cancel = true;
+    workers.swap(workers_);
+  }
+  for (auto& [id, worker] : workers) worker->thread.join();
+}
+
+Status JobRunner::UpdateJob(const std::string& id, const JobUpdate& update, std::string_view from_state) {
+  Result<JobRecord> updated = store_.UpdateJob(id, update);
+  if (updated.ok() && update.state && !from_state.empty()) observer_.OnJobState(kGrowKind, from_state, *update.state);
+  NotifyJobChanged();
+  return updated.status();
+}
+
+void JobRunner::NotifyJobChanged() {
+  {
+    std::lock_guard lock(change_mutex_);
+    ++changes_;
+  }
+  job_changed_.notify_all();
+}
+
+void JobRunner::JoinFinishedWorkersLocked() {
+  for (auto it = workers_.begin(); it != workers_.end();) {
+    if (it->second->done) {
+      it->second->thread.join();
+      it = workers_.erase(it);
+    } else {
+      ++it;
+    }
+  }
+}
+
+}  // namespace comot

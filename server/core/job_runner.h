@@ -1,0 +1,104 @@
+// JobRunner: long-running work as jobs — the JobService, and LibraryService's GrowLibrary. A growth
+// job runs the engine's iterative loop (GrowLibrary, Fig. 4) on a worker thread: it starts from the
+// platform's stored random behaviours with telemetry, tunes them through the library with CoMoT, runs
+// each tuned configuration on a connected gateway (GatewayHub), and stores every iteration as one
+// transaction (GrowthRecorder) until collective and random behaviours balance or the iteration cap.
+//
+// Jobs live in the store, so they survive the process: GetJob/ListJobs read it, and jobs a crash left
+// running are marked failed when the store opens. Cancelling sets a flag the loop checks before each
+// store and while waiting on a gateway; the job then ends "cancelled" and keeps the iterations it
+// stored (each is a complete version). WaitForJobChange lets a front end stream a job's progress
+// without polling. Shutdown cancels running jobs and joins their workers.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <thread>
+#include <vector>
+
+#include "engine/common/status.h"
+#include "engine/transfer/transfer_library.h"
+#include "server/core/core_observer.h"
+#include "server/core/gateway_hub.h"
+#include "server/core/library_tuner.h"
+#include "server/core/platform_catalog.h"
+#include "server/core/server_artefacts.h"
+#include "storage/store.h"
+
+namespace comot {
+
+struct GrowthRequest {
+  LibraryOptions options;            // every rebuild of the run uses them
+  double run_seconds = 30.0;         // robot time per tuned behaviour (the paper's ≈ 30 s scenarios)
+  int max_iterations = 24;           // 1 … 1000; the loop also stops when the counts balance
+  int tune_budget = kMaxTuneBudget;  // CoMoT steps per tuned behaviour
+  std::uint64_t seed = 1;            // tuning swarms and robot placements derive from it
+};
+
+class JobRunner {
+ public:
+  JobRunner(Store& store, const ServerArtefacts& artefacts, PlatformCatalog& platforms, GatewayHub& gateways,
+            CoreObserver& observer)
+      : store_(store), artefacts_(artefacts), platforms_(platforms), gateways_(gateways), observer_(observer) {}
+  JobRunner(const JobRunner&) = delete;
+  JobRunner& operator=(const JobRunner&) = delete;
+  ~JobRunner();  // Shutdown()
+
+  // Starts a growth job and returns it (queued; its worker moves it to running at once).
+  // INVALID_ARGUMENT for bad request fields; FAILED_PRECONDITION when no gateway of the platform is
+  // connected, a growth job of the platform is already running, or the platform has no random
+  // behaviour with telemetry to start from.
+  Result<JobRecord> StartGrowth(std::string_view platform, const GrowthRequest& request);
+
+  // Asks a running job to stop (FAILED_PRECONDITION for a finished one); returns it as it is now.
+  Result<JobRecord> CancelJob(std::string_view id);
+  Result<JobRecord> GetJob(std::string_view id);
+  Result<std::vector<JobRecord>> ListJobs(std::optional<std::string_view> state = std::nullopt);  // oldest first
+
+  // The job as soon as it differs from `last_seen` (at once without one), or as it is after
+  // `timeout`.
+  Result<JobRecord> WaitForJobChange(std::string_view id, const std::optional<JobRecord>& last_seen,
+                                     std::chrono::milliseconds timeout);
+
+  // Cancels every running job and waits for its worker; no job can be started afterwards.
+  void Shutdown();
+
+ private:
+  struct Worker {
+    std::string platform;
+    std::atomic<bool> cancel{false};
+    std::atomic<bool> done{false};
+    std::thread thread;
+  };
+  struct GrowthPlan;
+
+  void RunGrowth(const GrowthPlan& plan, Worker& worker);
+  // Writes a job change and wakes watchers; `from_state` set when the state changes.
+  Status UpdateJob(const std::string& id, const JobUpdate& update, std::string_view from_state = {});
+  void NotifyJobChanged();
+  void JoinFinishedWorkersLocked();
+
+  Store& store_;
+  const ServerArtefacts& artefacts_;
+  PlatformCatalog& platforms_;
+  GatewayHub& gateways_;
+  CoreObserver& observer_;
+
+  std::mutex workers_mutex_;
+  std::map<std::string, std::unique_ptr<Worker>> workers_;  // by job id
+  bool shut_down_ = false;
+
+  std::mutex change_mutex_;
+  std::condition_variable job_changed_;
+  std::uint64_t changes_ = 0;
+};
+
+}  // namespace comot

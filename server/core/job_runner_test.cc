@@ -1,0 +1,285 @@
+// JobRunner: growth jobs on a simulated Sphero gateway — to balance, cancelled midway, failed by a
+// disconnect, refused at an iteration's last write — and what survives a restart or a shutdown.
+#include "server/core/job_runner.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <condition_variable>
+#include <mutex>
+#include <nlohmann/json.hpp>
+
+#include "server/core/core_test_support.h"
+#include "server/core/growth_recorder.h"
+
+namespace comot {
+namespace {
+
+using ::testing::HasSubstr;
+using namespace std::chrono_literals;
+
+bool Final(const JobRecord& job) {
+  return job.state == "succeeded" || job.state == "failed" || job.state == "cancelled";
+}
+
+// A latch the test opens once: gateway hooks wait on it.
+class Gate {
+ public:
+  void Open() {
+    std::lock_guard lock(mutex_);
+    open_ = true;
+    opened_.notify_all();
+  }
+  void Wait() {
+    std::unique_lock lock(mutex_);
+    opened_.wait(lock, [&] { return open_; });
+  }
+
+ private:
+  std::mutex mutex_;
+  std::condition_variable opened_;
+  bool open_ = false;
+};
+
+// Records what the core reports, as the server's metrics would.
+class RecordingObserver : public CoreObserver {
+ public:
+  void OnActiveLibrary(std::string_view platform, int version, int random, int collective) override {
+    std::lock_guard lock(mutex);
+    libraries.push_back(std::string(platform) + " v" + std::to_string(version) + " " + std::to_string(random) + "+" +
+                        std::to_string(collective));
+  }
+  void OnJobState(std::string_view kind, std::string_view from, std::string_view to) override {
+    std::lock_guard lock(mutex);
+    jobs.push_back(std::string(kind) + ":" + std::string(from) + "->" + std::string(to));
+  }
+  std::mutex mutex;
+  std::vector<std::string> libraries, jobs;
+};
+
+class GrowthTest : public CoreTest {
+ protected:
+  void SetUp() override {
+    ServiceCoreOptions options;
+    options.observer = &observer_;
+    Restart(options);
+    IngestPresetWindows("random");
+  }
+
+  RecordingObserver observer_;
+
+  GrowthRequest Request() {
+    GrowthRequest request;
+    request.run_seconds = kTestTicks * 0.25;
+    return request;
+  }
+
+  // Watches the job until it ends, as a front end streaming it would.
+  JobRecord WaitUntilFinal(const std::string& id) {
+    std::optional<JobRecord> seen;
+    for (int i = 0; i < 2000; ++i) {
+      Result<JobRecord> job = core().jobs().WaitForJobChange(id, seen, 10s);
+      EXPECT_TRUE(job.ok()) << job.status().message();
+      if (!job.ok() || Final(*job)) return job.ok() ? *job : JobRecord{};
+      seen = *job;
+    }
+    ADD_FAILURE() << "job " << id << " did not finish";
+    return *seen;
+  }
+
+  size_t Versions() { return core().libraries().ListLibraryVersions(kSphero)->size(); }
+  size_t GrowthRows() { return core().libraries().GrowthHistory(kSphero)->size(); }
+  std::int64_t Windows() { return core().platforms().GetPlatform(kSphero)->window_count; }
+  size_t Behaviours() { return core().platforms().ListBehaviours(kSphero)->size(); }
+
+  // Every growth row names a stored version of the job, and every version but the first has a row.
+  void ExpectWholeIterations(const std::string& job_id) {
+    const std::vector<LibraryVersionInfo> versions = *core().libraries().ListLibraryVersions(kSphero);
+    const std::vector<GrowthRecord> rows = *core().libraries().GrowthHistory(kSphero);
+    ASSERT_EQ(rows.size() + 1, versions.size());
+    for (size_t i = 0; i < versions.size(); ++i) {
+      EXPECT_EQ(versions[i].record.origin, "grow");
+      EXPECT_EQ(versions[i].record.job_id, job_id);
+      if (i > 0) {
+        EXPECT_EQ(rows[i - 1].library_version, versions[i].record.version);
+        EXPECT_EQ(rows[i - 1].iteration, static_cast<int>(i));
+      }
+    }
+    EXPECT_EQ(Windows(), static_cast<std::int64_t>(6 + rows.size()));
+    EXPECT_EQ(Behaviours(), 12 + rows.size());
+  }
+};
+
+TEST_F(GrowthTest, StartingChecksItsPreconditions) {
+  EXPECT_THAT(core().jobs().StartGrowth(kSphero, Request()).status().message(),
+              HasSubstr("no gateway connected for platform spherobolt"));
+  SimulatedSpheroGateway gateway(core().gateways());
+  GrowthRequest bad = Request();
+  bad.run_seconds = 0;
+  EXPECT_THAT(core().jobs().StartGrowth(kSphero, bad).status().message(), HasSubstr("run_seconds"));
+  bad = Request();
+  bad.run_seconds = 4097 * 0.25;
+  EXPECT_THAT(core().jobs().StartGrowth(kSphero, bad).status().message(), HasSubstr("4096 frames"));
+  bad = Request();
+  bad.max_iterations = 0;
+  EXPECT_THAT(core().jobs().StartGrowth(kSphero, bad).status().message(), HasSubstr("max_iterations"));
+  bad = Request();
+  bad.options.view = FeatureView::kRecognition7;
+  EXPECT_THAT(core().jobs().StartGrowth(kSphero, bad).status().message(), HasSubstr("options.view"));
+  EXPECT_EQ(core().jobs().StartGrowth("roomba", Request()).status().code(), Status::Code::kNotFound);
+
+  PlatformDescription empty = SpheroPlatform();
+  empty.name = "empty";
+  ASSERT_TRUE(core().platforms().CreatePlatform(empty).ok());
+  Result<std::shared_ptr<GatewaySession>> empty_gateway = core().gateways().Register({"e", "empty", 3, 200, 200});
+  ASSERT_TRUE(empty_gateway.ok());
+  const Status no_data = core().jobs().StartGrowth("empty", Request()).status();
+  EXPECT_EQ(no_data.code(), Status::Code::kFailedPrecondition);
+  EXPECT_THAT(no_data.message(), HasSubstr("no behaviour labelled random with telemetry"));
+  EXPECT_TRUE(core().jobs().ListJobs()->empty());
+}
+
+TEST_F(GrowthTest, GrowthTunesEveryRandomBehaviourUntilTheCountsBalance) {
+  std::vector<double> progress_at_run;  // the job's progress whenever the gateway is asked to run
+  std::string job_id;
+  SimulatedSpheroGateway gateway(core().gateways(), [&](const RunJob& job, int, GatewaySession&) {
+    progress_at_run.push_back(core().jobs().GetJob(job.job_id)->progress);
+    return true;
+  });
+  Result<JobRecord> started = core().jobs().StartGrowth(kSphero, Request());
+  ASSERT_TRUE(started.ok()) << started.status().message();
+  job_id = started->id;
+  EXPECT_EQ(started->kind, "grow");
+  EXPECT_EQ(started->state, "queued");
+
+  const JobRecord done = WaitUntilFinal(job_id);
+  EXPECT_EQ(done.state, "succeeded") << done.message;
+  EXPECT_EQ(done.progress, 1.0);
+  EXPECT_THAT(done.message, HasSubstr("balanced after 6 iterations"));
+  const nlohmann::json result = nlohmann::json::parse(done.result_json);
+  EXPECT_EQ(result["library_version"], 7);
+  EXPECT_EQ(result["steps"], 6);
+  EXPECT_EQ(result["balanced"], true);
+  EXPECT_EQ(progress_at_run, (std::vector<double>{0, 1 / 6.0, 2 / 6.0, 3 / 6.0, 4 / 6.0, 5 / 6.0}));
+
+  EXPECT_EQ(Versions(), 7u);
+  ExpectWholeIterations(job_id);
+  Result<LibraryVersionDetail> last = core().libraries().GetLibraryVersion(kSphero, std::nullopt);
+  EXPECT_EQ(last->info.record.version, 7);
+  EXPECT_EQ(last->library->random_behaviours, 6);
+  EXPECT_EQ(last->library->collective_behaviours, 6);
+  const std::vector<GrowthRecord> rows = *core().libraries().GrowthHistory(kSphero);
+  EXPECT_EQ(rows.back().random_count, 6);
+  EXPECT_EQ(rows.back().collective_count, 6);
+  const nlohmann::json metrics = nlohmann::json::parse(rows.front().metrics_json);
+  EXPECT_EQ(metrics["tuned_from"], "SR1");
+  EXPECT_EQ(metrics["tuned_from_behaviour_id"], Behaviour(kSphero, "SR1").id);
+  EXPECT_TRUE(metrics["tuned_params"].contains("Vmax"));
+  Result<BehaviourRecord> tuned = store().GetBehaviour(metrics["tuned_behaviour_id"].get<std::int64_t>());
+  ASSERT_TRUE(tuned.ok());
+  EXPECT_EQ(tuned->origin, "tuned");
+  EXPECT_EQ(tuned->label, "collective");
+  EXPECT_TRUE(Validate(SpheroPlatform(), tuned->params).ok());
+  EXPECT_EQ(core().platforms().GetPlatform(kSphero)->behaviours.collective, 12);
+  {
+    std::lock_guard lock(observer_.mutex);
+    EXPECT_EQ(observer_.jobs,
+              (std::vector<std::string>{"grow:->queued", "grow:queued->running", "grow:running->succeeded"}));
+    ASSERT_EQ(observer_.libraries.size(), 7u);
+    EXPECT_EQ(observer_.libraries.front(), "spherobolt v1 6+0");
+    EXPECT_EQ(observer_.libraries.back(), "spherobolt v7 6+6");
+  }
+
+  // Jobs and what they built survive a restart.
+  Restart();
+  EXPECT_EQ(core().jobs().GetJob(job_id)->state, "succeeded");
+  EXPECT_EQ(Versions(), 7u);
+  EXPECT_EQ(GrowthRows(), 6u);
+  ASSERT_EQ(core().jobs().ListJobs("succeeded")->size(), 1u);
+}
+
+TEST_F(GrowthTest, ACancelledJobKeepsTheIterationsItStored) {
+  Gate released;
+  SimulatedSpheroGateway gateway(core().gateways(), [&](const RunJob&, int run, GatewaySession&) {
+    if (run == 3) released.Wait();  // hold the third run until the test has cancelled
+    return run != 3;
+  });
+  Result<JobRecord> started = core().jobs().StartGrowth(kSphero, Request());
+  ASSERT_TRUE(started.ok()) << started.status().message();
+  while (gateway.runs() < 3) std::this_thread::sleep_for(1ms);
+  EXPECT_EQ(core().jobs().StartGrowth(kSphero, Request()).status().code(), Status::Code::kFailedPrecondition);
+
+  Result<JobRecord> cancelling = core().jobs().CancelJob(started->id);
+  ASSERT_TRUE(cancelling.ok()) << cancelling.status().message();
+  const JobRecord done = WaitUntilFinal(started->id);
+  released.Open();
+  EXPECT_EQ(done.state, "cancelled");
+  EXPECT_THAT(done.message, HasSubstr("cancelled after 2 iterations"));
+  EXPECT_DOUBLE_EQ(done.progress, 2 / 6.0);
+  EXPECT_EQ(Versions(), 3u);
+  ExpectWholeIterations(started->id);
+  EXPECT_EQ(core().jobs().CancelJob(started->id).status().code(), Status::Code::kFailedPrecondition);
+  EXPECT_EQ(core().jobs().CancelJob("nope").status().code(), Status::Code::kNotFound);
+}
+
+TEST_F(GrowthTest, AGatewayThatLeavesMidRunFailsTheJobAndKeepsTheVersionsSoFar) {
+  SimulatedSpheroGateway gateway(core().gateways(), [&](const RunJob&, int run, GatewaySession& session) {
+    if (run == 2) session.Close();
+    return run != 2;
+  });
+  Result<JobRecord> started = core().jobs().StartGrowth(kSphero, Request());
+  ASSERT_TRUE(started.ok()) << started.status().message();
+  const JobRecord done = WaitUntilFinal(started->id);
+  EXPECT_EQ(done.state, "failed");
+  EXPECT_THAT(done.message, HasSubstr("disconnected during run"));
+  EXPECT_EQ(Versions(), 2u);
+  ExpectWholeIterations(started->id);
+  EXPECT_EQ(nlohmann::json::parse(done.result_json)["library_version"], 2);
+}
+
+TEST_F(GrowthTest, AnIterationWhoseStoreFailsMidwayLeavesNoPartialRows) {
+  // While the first tuned behaviour runs, a window takes the (gateway id, sequence) the iteration's
+  // window will need: the iteration stores its behaviour, then fails on the window, and must take the
+  // behaviour back with everything else.
+  SimulatedSpheroGateway gateway(core().gateways(), [&](const RunJob& job, int, GatewaySession&) {
+    TelemetryWindowInput squatter = PresetWindow("SR1", 1);
+    squatter.gateway_id = GrowthGatewayId(job.job_id);
+    EXPECT_TRUE(core().telemetry().IngestWindow(squatter).ok());
+    return true;
+  });
+  Result<JobRecord> started = core().jobs().StartGrowth(kSphero, Request());
+  ASSERT_TRUE(started.ok()) << started.status().message();
+  const JobRecord done = WaitUntilFinal(started->id);
+  EXPECT_EQ(done.state, "failed");
+  EXPECT_THAT(done.message, HasSubstr("sequence 1"));
+  EXPECT_EQ(Versions(), 1u);
+  EXPECT_EQ(GrowthRows(), 0u);
+  EXPECT_EQ(Windows(), 6 + 1);  // the squatter's
+  EXPECT_EQ(Behaviours(), 12u);
+}
+
+TEST_F(GrowthTest, ShutdownCancelsARunningJob) {
+  SimulatedSpheroGateway gateway(core().gateways(), [](const RunJob&, int, GatewaySession&) { return false; });
+  Result<JobRecord> started = core().jobs().StartGrowth(kSphero, Request());
+  ASSERT_TRUE(started.ok()) << started.status().message();
+  while (gateway.runs() < 1) std::this_thread::sleep_for(1ms);
+  core().Shutdown();
+  const JobRecord job = *core().jobs().GetJob(started->id);
+  EXPECT_EQ(job.state, "cancelled");
+  EXPECT_EQ(Versions(), 1u);
+  EXPECT_EQ(core().jobs().StartGrowth(kSphero, Request()).status().code(), Status::Code::kFailedPrecondition);
+}
+
+TEST_F(GrowthTest, AJobACrashLeftRunningIsFailedOnTheNextStart) {
+  Result<JobRecord> orphan = store().CreateJob({"", "grow", std::string(kSphero), "{}"});
+  ASSERT_TRUE(orphan.ok());
+  Restart();
+  const JobRecord job = *core().jobs().GetJob(orphan->id);
+  EXPECT_EQ(job.state, "failed");
+  EXPECT_EQ(job.message, kInterruptedJobMessage);
+  // A watcher that has seen the final state waits out its timeout and gets it again.
+  EXPECT_EQ(core().jobs().WaitForJobChange(orphan->id, job, 20ms)->updated_at_ms, job.updated_at_ms);
+}
+
+}  // namespace
+}  // namespace comot

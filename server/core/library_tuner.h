@@ -1,0 +1,75 @@
+// LibraryTuner: offline tuning of a robot configuration through a platform's library (Fig. 5) — the
+// TuningService's Tune. The robots' configuration goes into boid space (R2B), CoMoT perturbs it for at
+// most `budget` ten-tick windows on a simulated boid swarm rewarded by the knowledge base, and the
+// configuration it keeps comes back to robot space (B2R), within the platform's bounds. No robot runs
+// and nothing is stored.
+//
+// Tune is safe to call from many threads at once: the knowledge base and the policy are read-only and
+// shared, each call makes its own ComotTuner and boid swarm, and libraries come from the shared
+// LibraryCache. The same request (seed included) gives the same answer.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/common/status.h"
+#include "engine/platform/swarm_platform.h"
+#include "server/core/core_observer.h"
+#include "server/core/library_cache.h"
+#include "server/core/platform_catalog.h"
+#include "server/core/server_artefacts.h"
+#include "storage/store.h"
+
+namespace comot {
+
+// The paper tunes in fewer than ten steps; a larger budget would only make a request slower.
+inline constexpr int kMaxTuneBudget = 10;
+
+struct TuneRequest {
+  std::string platform;
+  SwarmParams current_params;  // robot units, within the platform's bounds
+  // What the robots did under current_params, if the caller has it (same rules as a telemetry
+  // window's frames). It does not steer CoMoT, whose swarm starts from the boids' own simulation of
+  // the mapped configuration; the outcome reports how collective it looks through the library.
+  std::vector<TrajectoryFrame> recent_frames;
+  std::optional<int> library_version;  // the active version when absent
+  int budget = kMaxTuneBudget;         // 1 … kMaxTuneBudget
+  std::uint64_t seed = 1;              // places the boid swarm the tuner runs on
+};
+
+struct TuneOutcome {
+  SwarmParams robot_params;          // the tuned configuration, robot units, within the bounds
+  SwarmParams boid_params;           // the same as CoMoT chose it in boid space
+  SwarmParams boid_start_params;     // current_params mapped into boid space
+  std::vector<double> reward_trace;  // each step's window reward 5(2f − 1)
+  int steps = 0;
+  int library_version = 0;
+  double seconds = 0.0;  // wall time of the tuning itself
+  // Share of recent_frames' agent-ticks the knowledge base calls structured, through the library.
+  std::optional<double> recent_structured_fraction;
+};
+
+class LibraryTuner {
+ public:
+  LibraryTuner(Store& store, const ServerArtefacts& artefacts, PlatformCatalog& platforms, LibraryCache& cache,
+               CoreObserver& observer)
+      : store_(store), artefacts_(artefacts), platforms_(platforms), cache_(cache), observer_(observer) {}
+
+  // NOT_FOUND for an unknown platform or library version; INVALID_ARGUMENT for parameters outside the
+  // bounds, a budget outside [1, kMaxTuneBudget] or bad recent frames; FAILED_PRECONDITION when the
+  // platform has no library yet.
+  Result<TuneOutcome> Tune(const TuneRequest& request);
+
+ private:
+  Result<int> LibraryVersionFor(const TuneRequest& request);
+
+  Store& store_;
+  const ServerArtefacts& artefacts_;
+  PlatformCatalog& platforms_;
+  LibraryCache& cache_;
+  CoreObserver& observer_;
+};
+
+}  // namespace comot
