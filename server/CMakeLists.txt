@@ -63,3 +63,38 @@ if(COMOT_BUILD_TESTS)
   comot_server_test(server_options_test)
   comot_server_test(signals_test)
 endif()
+
+# comotd's services: the comot.v1 gRPC services and their HTTP/JSON twins as thin adapters over the
+# service core (conversions per service area, one unary-call shape, one route table), live tuning,
+# the core's metrics observer, and the assembled server that comotd_main.cc runs.
+add_library(comot_server STATIC
+  comotd.cc
+  gateway_conversion.cc
+  gateway_service.cc
+  grpc_status.cc
+  http_routes.cc
+  job_api.cc
+  job_service.cc
+  jobs_conversion.cc
+  library_api.cc
+  library_conversion.cc
+  library_service.cc
+  live_tuning.cc
+  metrics_observer.cc
+  telemetry_api.cc
+  telemetry_conversion.cc
+  telemetry_service.cc
+  tuning_api.cc
+  tuning_conversion.cc
+  tuning_service.cc
+  types_conversion.cc
+)
+target_link_libraries(comot_server PUBLIC comot_server_infra comot_service_core comot_proto
+                      PRIVATE spdlog::spdlog nlohmann_json::nlohmann_json)
+target_compile_definitions(comot_server PRIVATE COMOT_VERSION="${PROJECT_VERSION}")
+comot_warnings(comot_server)
+
+add_executable(comotd comotd_main.cc)
+target_link_libraries(comotd PRIVATE comot_server spdlog::spdlog)
+target_compile_definitions(comotd PRIVATE COMOT_VERSION="${PROJECT_VERSION}")
+comot_warnings(comotd)

@@ -1,0 +1,174 @@
+#include "server/gateway_service.h"
+
+#include <atomic>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <thread>
+
+#include <spdlog/spdlog.h>
+
+#include "server/gateway_conversion.h"
+#include "server/telemetry_conversion.h"
+#include "server/unary_call.h"
+
+namespace comot::server {
+namespace {
+
+using GatewayStream = grpc::ServerReaderWriter<v1::ServerMessage, v1::GatewayMessage>;
+
+// How often the run-job sender looks whether the connection has ended while no job comes.
+constexpr std::chrono::milliseconds kRunJobPoll(200);
+
+// One registered gateway's connection: the two directions of its stream and the windows of the run
+// it is doing.
+class GatewayLink {
+ public:
+  GatewayLink(grpc::ServerContext& context, GatewayStream& stream, GatewaySession& session, TelemetryApi& telemetry)
+      : context_(context), stream_(stream), session_(session), telemetry_(telemetry) {}
+
+  bool Send(const v1::ServerMessage& message) {
+    std::lock_guard lock(write_mutex_);
+    return stream_.Write(message);
+  }
+
+  // The sending thread: run jobs until the connection ends. When the server ends the session
+  // (shutdown, or a newer connection of the same gateway) the reader is still blocked in Read, so
+  // the call is cancelled to release it.
+  void SendRunJobs() {
+    while (!session_.closed() && !reading_done_) {
+      std::optional<RunJob> job = session_.NextRunJob(kRunJobPoll);
+      if (!job) continue;
+      {
+        std::lock_guard lock(run_mutex_);
+        run_id_ = job->run_id;
+        run_windows_.clear();
+        run_frames_ = 0;
+      }
+      v1::ServerMessage message;
+      ToProto(*job, message.mutable_run_job());
+      if (!Send(message)) break;
+    }
+    if (!reading_done_) context_.TryCancel();
+  }
+
+  // The reading thread: everything the gateway sends after its registration.
+  grpc::Status ReadUntilClosed() {
+    grpc::Status status = grpc::Status::OK;
+    for (v1::GatewayMessage message; stream_.Read(&message);) {
+      if (message.has_window()) {
+        OnWindow(message.window());
+      } else if (message.has_run_result()) {
+        OnRunResult(message.run_result());
+      } else {
+        status = grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
+                              message.has_register_() ? "register may be sent only once, first"
+                                                      : "empty GatewayMessage");
+        break;
+      }
+    }
+    reading_done_ = true;
+    session_.Close();
+    if (status.ok() && context_.IsCancelled()) return grpc::Status(grpc::StatusCode::CANCELLED, "connection ended");
+    return status;
+  }
+
+ private:
+  void OnWindow(const v1::TelemetryWindow& window) {
+    v1::ServerMessage message;
+    v1::WindowAck* ack = message.mutable_ack();
+    const std::string& gateway_id = session_.registration().gateway_id;
+    if (window.gateway_id() != gateway_id) {
+      RejectedAck(window, Status::InvalidArgument("gateway_id '" + window.gateway_id() +
+                                                  "' is not the id this connection registered, '" + gateway_id + "'"),
+                  ack);
+    } else if (std::optional<TelemetryWindowInput> stored = telemetry_.Acknowledge(window, ack)) {
+      KeepForRun(window.sequence(), std::move(stored->frames));
+    }
+    Send(message);
+  }
+
+  void KeepForRun(std::uint64_t sequence, std::vector<TrajectoryFrame> frames) {
+    std::lock_guard lock(run_mutex_);
+    // A run reports at most kMaxWindowFrames frames; more could only fail it, so they are not kept.
+    if (!run_id_ || run_frames_ + frames.size() > static_cast<size_t>(kMaxWindowFrames)) return;
+    run_frames_ += frames.size();
+    run_windows_[sequence] = std::move(frames);
+  }
+
+  void OnRunResult(const v1::RunResult& result) {
+    std::vector<TrajectoryFrame> frames;
+    std::string missing;
+    {
+      std::lock_guard lock(run_mutex_);
+      if (result.first_sequence() == 0 || result.last_sequence() < result.first_sequence()) {
+        missing = "the run reported no windows";
+      }
+      for (std::uint64_t s = result.first_sequence(); missing.empty() && s <= result.last_sequence(); ++s) {
+        auto window = run_windows_.find(s);
+        if (window == run_windows_.end()) {
+          missing = "window " + std::to_string(s) + " of the run was not received and stored on this connection";
+          break;
+        }
+        for (TrajectoryFrame& frame : window->second) frames.push_back(std::move(frame));
+      }
+      run_id_.reset();
+      run_windows_.clear();
+      run_frames_ = 0;
+    }
+    Status reported;
+    if (result.outcome() == v1::RunResult::COMPLETED && missing.empty()) {
+      reported = session_.CompleteRun(result.run_id(), std::move(frames));
+    } else {
+      const std::string why = result.outcome() == v1::RunResult::COMPLETED ? missing
+                              : result.outcome() == v1::RunResult::CANCELLED ? "cancelled by the gateway"
+                                                                             : result.message();
+      reported = session_.FailRun(result.run_id(), why);
+    }
+    // A run nobody waits for any more (it timed out, its job was cancelled) is normal; the gateway
+    // needs no answer to a RunResult.
+    if (!reported.ok()) spdlog::debug("gateway {}: run result not used: {}", session_.registration().gateway_id, reported.message());
+  }
+
+  grpc::ServerContext& context_;
+  GatewayStream& stream_;
+  GatewaySession& session_;
+  TelemetryApi& telemetry_;
+  std::mutex write_mutex_;  // acknowledgements and run jobs come from different threads
+  std::atomic<bool> reading_done_{false};
+
+  std::mutex run_mutex_;
+  std::optional<std::string> run_id_;  // the run last sent, until its RunResult
+  std::map<std::uint64_t, std::vector<TrajectoryFrame>> run_windows_;  // its windows by sequence
+  size_t run_frames_ = 0;
+};
+
+}  // namespace
+
+grpc::Status GatewayService::Connect(grpc::ServerContext* context, GatewayStream* stream) {
+  if (grpc::Status allowed = auth_.Check(api::kConnect.access, *context); !allowed.ok()) return allowed;
+  v1::GatewayMessage first;
+  if (!stream->Read(&first)) return grpc::Status(grpc::StatusCode::CANCELLED, "the gateway sent no register");
+  if (!first.has_register_()) {
+    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "the first message of Connect must be register");
+  }
+  Result<std::shared_ptr<GatewaySession>> session = core_.gateways().Register(RegistrationFromProto(first.register_()));
+  if (!session.ok()) return ToGrpcStatus(session.status());
+  const GatewayRegistration& registration = (*session)->registration();
+  Result<std::optional<std::int64_t>> last = core_.telemetry().LastSequence(registration.gateway_id);
+  if (!last.ok()) return ToGrpcStatus(last.status());
+
+  GatewayLink link(*context, *stream, **session, telemetry_);
+  v1::ServerMessage registered;
+  registered.mutable_registered()->set_last_acknowledged_sequence(static_cast<std::uint64_t>(last->value_or(0)));
+  if (!link.Send(registered)) return grpc::Status(grpc::StatusCode::CANCELLED, "the gateway went away");
+  spdlog::info("gateway {} connected: platform {}, {} robots ({})", registration.gateway_id, registration.platform,
+               registration.robots, first.register_().software());
+  std::thread sender([&link] { link.SendRunJobs(); });
+  const grpc::Status status = link.ReadUntilClosed();
+  sender.join();
+  spdlog::info("gateway {} disconnected", registration.gateway_id);
+  return status;
+}
+
+}  // namespace comot::server

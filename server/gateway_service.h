@@ -1,0 +1,32 @@
+// comot.v1.GatewayService over gRPC: the stream a gateway keeps open while it drives robots.
+//
+// The gateway registers (GatewayHub::Register) and is told the highest sequence the server holds of
+// it; from then on two threads share the stream. One sends the run jobs the core's GatewayHub hands
+// this session (a growth job asking for "this configuration for 60 s"); the other reads what the
+// gateway sends: telemetry windows, each stored by the TelemetryService's rules and acknowledged at
+// once, and the RunResult that ends a run, whereupon the run's windows — the sequences the result
+// names, as received on this connection — become the run's frames for the waiting job.
+#pragma once
+
+#include "comot/v1/gateway.grpc.pb.h"
+#include "server/auth.h"
+#include "server/core/service_core.h"
+#include "server/telemetry_api.h"
+
+namespace comot::server {
+
+class GatewayService final : public v1::GatewayService::Service {
+ public:
+  GatewayService(ServiceCore& core, TelemetryApi& telemetry, const Authenticator& auth)
+      : core_(core), telemetry_(telemetry), auth_(auth) {}
+
+  grpc::Status Connect(grpc::ServerContext* context,
+                       grpc::ServerReaderWriter<v1::ServerMessage, v1::GatewayMessage>* stream) override;
+
+ private:
+  ServiceCore& core_;
+  TelemetryApi& telemetry_;
+  const Authenticator& auth_;
+};
+
+}  // namespace comot::server

@@ -1,0 +1,176 @@
+#include "server/types_conversion.h"
+
+#include <limits>
+
+namespace comot::server {
+namespace {
+
+using google::protobuf::FieldDescriptor;
+
+// SwarmParams and SwarmParamBounds number their fields 1–11 in the paper's order, as Param does.
+const FieldDescriptor* ParamField(const google::protobuf::Descriptor* type, int param) {
+  return type->FindFieldByNumber(param + 1);
+}
+
+std::string Missing(std::string_view field, const FieldDescriptor* which) {
+  return std::string(field) + "." + which->name() + " is missing";
+}
+
+}  // namespace
+
+Result<SwarmParams> ParamsFromProto(const v1::SwarmParams& params, std::string_view field) {
+  const google::protobuf::Reflection* reflection = params.GetReflection();
+  SwarmParams out;
+  for (int p = 0; p < kParamCount; ++p) {
+    const FieldDescriptor* f = ParamField(params.GetDescriptor(), p);
+    if (!reflection->HasField(params, f)) return Status::InvalidArgument(Missing(field, f));
+    out.values[p] = reflection->GetDouble(params, f);
+  }
+  return out;
+}
+
+void ToProto(const SwarmParams& params, v1::SwarmParams* out) {
+  const google::protobuf::Reflection* reflection = out->GetReflection();
+  for (int p = 0; p < kParamCount; ++p) {
+    reflection->SetDouble(out, ParamField(out->GetDescriptor(), p), params.values[p]);
+  }
+}
+
+Result<PlatformDescription> DescriptionFromProto(const v1::PlatformDescription& description, std::string_view field) {
+  PlatformDescription out;
+  out.name = description.name();
+  out.agent_count = SaturatedInt(description.agent_count());
+  out.arena_width = description.arena_width();
+  out.arena_height = description.arena_height();
+  out.tick_seconds = description.tick_seconds();
+  out.length_unit = description.length_unit();
+  out.speed_unit = description.speed_unit();
+  const v1::SwarmParamBounds& bounds = description.bounds();
+  const google::protobuf::Reflection* reflection = bounds.GetReflection();
+  const std::string bounds_field = std::string(field) + ".bounds";
+  for (int p = 0; p < kParamCount; ++p) {
+    const FieldDescriptor* f = ParamField(bounds.GetDescriptor(), p);
+    if (!reflection->HasField(bounds, f)) return Status::InvalidArgument(Missing(bounds_field, f));
+    const auto& bound = static_cast<const v1::ParamBounds&>(reflection->GetMessage(bounds, f));
+    out.bounds[p] = {bound.min(), bound.max()};
+  }
+  return out;
+}
+
+void ToProto(const PlatformDescription& description, v1::PlatformDescription* out) {
+  out->set_name(description.name);
+  out->set_agent_count(static_cast<std::uint32_t>(description.agent_count));
+  out->set_arena_width(description.arena_width);
+  out->set_arena_height(description.arena_height);
+  out->set_tick_seconds(description.tick_seconds);
+  out->set_length_unit(description.length_unit);
+  out->set_speed_unit(description.speed_unit);
+  v1::SwarmParamBounds* bounds = out->mutable_bounds();
+  const google::protobuf::Reflection* reflection = bounds->GetReflection();
+  for (int p = 0; p < kParamCount; ++p) {
+    auto* bound = static_cast<v1::ParamBounds*>(reflection->MutableMessage(bounds, ParamField(bounds->GetDescriptor(), p)));
+    bound->set_min(description.bounds[p].min);
+    bound->set_max(description.bounds[p].max);
+  }
+}
+
+std::vector<TrajectoryFrame> FramesFromProto(const google::protobuf::RepeatedPtrField<v1::Frame>& frames) {
+  std::vector<TrajectoryFrame> out(static_cast<size_t>(frames.size()));
+  for (int f = 0; f < frames.size(); ++f) {
+    const v1::Frame& frame = frames[f];
+    TrajectoryFrame& to = out[static_cast<size_t>(f)];
+    to.seconds = frame.seconds();
+    const size_t robots = static_cast<size_t>(frame.robots_size());
+    to.swarm.Resize(robots);
+    to.heading.resize(robots);
+    for (size_t r = 0; r < robots; ++r) {
+      const v1::RobotState& robot = frame.robots(static_cast<int>(r));
+      to.swarm.x[r] = robot.x();
+      to.swarm.y[r] = robot.y();
+      to.swarm.vx[r] = robot.vx();
+      to.swarm.vy[r] = robot.vy();
+      to.heading[r] = robot.heading();
+    }
+  }
+  return out;
+}
+
+void ToProto(const TrajectoryFrame& frame, v1::Frame* out) {
+  out->set_seconds(frame.seconds);
+  for (size_t r = 0; r < frame.swarm.size(); ++r) {
+    v1::RobotState* robot = out->add_robots();
+    robot->set_x(frame.swarm.x[r]);
+    robot->set_y(frame.swarm.y[r]);
+    robot->set_vx(frame.swarm.vx[r]);
+    robot->set_vy(frame.swarm.vy[r]);
+    if (r < frame.heading.size()) robot->set_heading(frame.heading[r]);
+  }
+}
+
+Result<std::string> LabelFromProto(int label, std::string_view field) {
+  switch (label) {
+    case v1::LABEL_UNLABELLED: return std::string("unlabelled");
+    case v1::LABEL_RANDOM: return std::string("random");
+    case v1::LABEL_COLLECTIVE: return std::string("collective");
+    default: return Status::InvalidArgument(std::string(field) + ": " + std::to_string(label) + " is not a Label");
+  }
+}
+
+v1::Label LabelToProto(std::string_view name) {
+  if (name == "random") return v1::LABEL_RANDOM;
+  if (name == "collective") return v1::LABEL_COLLECTIVE;
+  return v1::LABEL_UNLABELLED;
+}
+
+void ToProto(const BehaviourCounts& counts, v1::BehaviourCounts* out) {
+  out->set_random(static_cast<std::uint64_t>(counts.random));
+  out->set_collective(static_cast<std::uint64_t>(counts.collective));
+  out->set_unlabelled(static_cast<std::uint64_t>(counts.unlabelled));
+}
+
+void ToProto(const BehaviourInfo& behaviour, v1::Behaviour* out) {
+  const BehaviourRecord& b = behaviour.behaviour;
+  out->set_id(b.id);
+  out->set_platform(b.platform);
+  out->set_name(b.name);
+  out->set_origin(b.origin == "preset"      ? v1::BEHAVIOUR_ORIGIN_PRESET
+                  : b.origin == "sampled"   ? v1::BEHAVIOUR_ORIGIN_SAMPLED
+                  : b.origin == "tuned"     ? v1::BEHAVIOUR_ORIGIN_TUNED
+                  : b.origin == "telemetry" ? v1::BEHAVIOUR_ORIGIN_TELEMETRY
+                                            : v1::BEHAVIOUR_ORIGIN_UNSPECIFIED);
+  out->set_label(LabelToProto(b.label));
+  ToProto(b.params, out->mutable_params());
+  out->set_window_count(static_cast<std::uint64_t>(behaviour.window_count));
+  SetTimestamp(b.created_at_ms, out->mutable_created_at());
+}
+
+int SaturatedInt(std::uint32_t value) {
+  return static_cast<int>(std::min<std::uint32_t>(value, std::numeric_limits<int>::max()));
+}
+
+void SetTimestamp(std::int64_t unix_ms, google::protobuf::Timestamp* out) {
+  std::int64_t seconds = unix_ms / 1000;
+  std::int64_t millis = unix_ms % 1000;
+  if (millis < 0) {  // Timestamp's nanos are never negative
+    --seconds;
+    millis += 1000;
+  }
+  out->set_seconds(seconds);
+  out->set_nanos(static_cast<std::int32_t>(millis * 1'000'000));
+}
+
+Result<int> VersionFromProto(std::int64_t version, std::string_view platform) {
+  if (version < std::numeric_limits<int>::min() || version > std::numeric_limits<int>::max()) {
+    return Status::NotFound("platform " + std::string(platform) + " has no library version " + std::to_string(version));
+  }
+  return static_cast<int>(version);
+}
+
+Result<std::optional<int>> OptionalVersionFromProto(bool present, std::int64_t version, std::string_view platform) {
+  if (!present) return std::optional<int>();
+  Result<int> number = VersionFromProto(version, platform);
+  if (!number.ok()) return number.status();
+  return std::optional<int>(*number);
+}
+
+}  // namespace comot::server
