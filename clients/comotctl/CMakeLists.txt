@@ -3,6 +3,9 @@ add_executable(comotctl
   cli_support.cc
   dataset_command.cc
   knowledge_base_command.cc
+  paper_command.cc
+  paper_experiment.cc
+  paper_report.cc
   platform_command.cc
   platforms.cc
   policy_command.cc

@@ -34,5 +34,6 @@ void AddSimulateCommands(CLI::App& app, const GlobalOptions& global);
 void AddPolicyCommands(CLI::App& app, const GlobalOptions& global);
 void AddPlatformCommands(CLI::App& app, const GlobalOptions& global);
 void AddTransferCommands(CLI::App& app, const GlobalOptions& global);
+void AddPaperCommands(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace comot::cli

@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   comot::cli::AddPolicyCommands(app, global);
   comot::cli::AddPlatformCommands(app, global);
   comot::cli::AddTransferCommands(app, global);
+  comot::cli::AddPaperCommands(app, global);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -16,6 +16,13 @@ std::string Number(double v) {
   return buffer;
 }
 
+// Three significant digits, for labels under small pictures.
+std::string Short(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.3g", v);
+  return buffer;
+}
+
 std::string Escape(const std::string& text) {
   std::string out;
   for (char c : text) {
@@ -155,6 +162,90 @@ std::string TrajectoryChart(const std::string& title, const std::string& unit, d
     legend_y += 18;
   }
   svg += Text(side + 2 * margin - 20, legend_y + 10, "dot: start, triangle: end");
+  return svg + "</svg>\n";
+}
+
+std::string HistogramGrid(const std::string& title, const std::vector<std::string>& column_names,
+                          const std::vector<std::string>& row_names,
+                          const std::vector<std::vector<HistogramCell>>& cells) {
+  constexpr double left = 130, top = 64, cell_w = 130, cell_h = 56, gap_x = 14, gap_y = 26;
+  const double width = left + static_cast<double>(column_names.size()) * (cell_w + gap_x) + 10;
+  const double height = top + static_cast<double>(row_names.size()) * (cell_h + gap_y) + 10;
+  std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + Number(width) + "\" height=\"" +
+                    Number(height) + "\" font-family=\"sans-serif\" font-size=\"12\">\n" +
+                    "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n" +
+                    Text(width / 2, 22, title, "text-anchor=\"middle\" font-size=\"15\" font-weight=\"bold\"");
+  for (size_t c = 0; c < column_names.size(); ++c) {
+    svg += Text(left + static_cast<double>(c) * (cell_w + gap_x) + cell_w / 2, top - 12, column_names[c],
+                "text-anchor=\"middle\" font-weight=\"bold\"");
+  }
+  for (size_t r = 0; r < row_names.size() && r < cells.size(); ++r) {
+    const double y = top + static_cast<double>(r) * (cell_h + gap_y);
+    svg += Text(left - 8, y + cell_h / 2 + 4, row_names[r], "text-anchor=\"end\"");
+    for (size_t c = 0; c < cells[r].size() && c < column_names.size(); ++c) {
+      const HistogramCell& cell = cells[r][c];
+      const double x = left + static_cast<double>(c) * (cell_w + gap_x);
+      svg += "<rect x=\"" + Number(x) + "\" y=\"" + Number(y) + "\" width=\"" + Number(cell_w) + "\" height=\"" +
+             Number(cell_h) + "\" fill=\"#fafafa\" stroke=\"#999\"/>\n";
+      const double peak = cell.mass.empty() ? 0.0 : *std::max_element(cell.mass.begin(), cell.mass.end());
+      const double bar_w = cell_w / std::max<double>(1.0, static_cast<double>(cell.mass.size()));
+      for (size_t b = 0; peak > 0.0 && b < cell.mass.size(); ++b) {
+        const double h = (cell_h - 2) * cell.mass[b] / peak;
+        svg += "<rect x=\"" + Number(x + bar_w * static_cast<double>(b)) + "\" y=\"" + Number(y + cell_h - h) +
+               "\" width=\"" + Number(bar_w) + "\" height=\"" + Number(h) + "\" fill=\"#2b7bba\"/>\n";
+      }
+      svg += Text(x, y + cell_h + 12, Short(cell.lo), "font-size=\"9\"");
+      svg += Text(x + cell_w, y + cell_h + 12, Short(cell.hi), "font-size=\"9\" text-anchor=\"end\"");
+    }
+  }
+  return svg + "</svg>\n";
+}
+
+std::string GroupedBarChart(const std::string& title, const std::string& y_label,
+                            const std::vector<std::string>& groups, const std::vector<BarSeries>& series,
+                            double y_min, double y_max) {
+  constexpr double width = 980, height = 440, left = 70, right = 230, top = 40, bottom = 40;
+  const double plot_w = width - left - right, plot_h = height - top - bottom;
+  const auto py = [&](double v) { return top + plot_h * (1.0 - (std::clamp(v, y_min, y_max) - y_min) / (y_max - y_min)); };
+  std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" + Number(width) + "\" height=\"" +
+                    Number(height) + "\" font-family=\"sans-serif\" font-size=\"13\">\n" +
+                    "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n" +
+                    Text(left + plot_w / 2, 24, title, "text-anchor=\"middle\" font-size=\"15\" font-weight=\"bold\"");
+  svg += "<rect x=\"" + Number(left) + "\" y=\"" + Number(top) + "\" width=\"" + Number(plot_w) + "\" height=\"" +
+         Number(plot_h) + "\" fill=\"none\" stroke=\"#333\"/>\n";
+  const double step = TickStep(y_min, y_max, 8);
+  for (double v = std::ceil(y_min / step) * step; v <= y_max + 1e-9; v += step) {
+    svg += "<line x1=\"" + Number(left) + "\" x2=\"" + Number(left + plot_w) + "\" y1=\"" + Number(py(v)) + "\" y2=\"" +
+           Number(py(v)) + "\" stroke=\"" + (std::fabs(v) < 1e-9 ? "#333" : "#ddd") + "\"/>\n";
+    svg += Text(left - 6, py(v) + 4, Number(v), "text-anchor=\"end\"");
+  }
+  svg += Text(16, top + plot_h / 2, y_label,
+              "text-anchor=\"middle\" transform=\"rotate(-90 16 " + Number(top + plot_h / 2) + ")\"");
+  const double slot = plot_w / std::max<double>(1.0, static_cast<double>(groups.size()));
+  const double bar_w = slot * 0.8 / std::max<double>(1.0, static_cast<double>(series.size()));
+  for (size_t g = 0; g < groups.size(); ++g) {
+    const double x0 = left + slot * static_cast<double>(g) + slot * 0.1;
+    svg += Text(left + slot * (static_cast<double>(g) + 0.5), top + plot_h + 18, groups[g], "text-anchor=\"middle\"");
+    for (size_t s = 0; s < series.size(); ++s) {
+      if (g >= series[s].values.size()) continue;
+      const double v = series[s].values[g], x = x0 + bar_w * static_cast<double>(s);
+      const double y_top = std::min(py(v), py(0)), h = std::fabs(py(v) - py(0));
+      svg += "<rect x=\"" + Number(x) + "\" y=\"" + Number(y_top) + "\" width=\"" + Number(bar_w * 0.9) +
+             "\" height=\"" + Number(h) + "\" fill=\"" + series[s].colour + "\"/>\n";
+      if (g < series[s].errors.size() && series[s].errors[g] > 0) {
+        const double e = series[s].errors[g], cx = x + bar_w * 0.45;
+        svg += "<line x1=\"" + Number(cx) + "\" x2=\"" + Number(cx) + "\" y1=\"" + Number(py(v - e)) + "\" y2=\"" +
+               Number(py(v + e)) + "\" stroke=\"#222\"/>\n";
+      }
+    }
+  }
+  double legend_y = top + 14;
+  for (const BarSeries& s : series) {
+    svg += "<rect x=\"" + Number(left + plot_w + 14) + "\" y=\"" + Number(legend_y - 10) +
+           "\" width=\"14\" height=\"12\" fill=\"" + s.colour + "\"/>\n";
+    svg += Text(left + plot_w + 34, legend_y, s.name, "font-size=\"12\"");
+    legend_y += 18;
+  }
   return svg + "</svg>\n";
 }
 

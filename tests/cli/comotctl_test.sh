@@ -68,5 +68,17 @@ expect "platform run pioneer" 0 "pioneer3dx PC1: .*" -- "$ctl" platform run pion
 expect "platform unknown preset" 2 "unknown spherobolt preset 'PR1'" -- "$ctl" platform run sphero PR1
 expect "platform unknown" 2 "unknown platform 'roomba'" -- "$ctl" platform run roomba X
 
+expect "paper quick" 0 "paper experiments: .* x 1 seed\(s\)" -- "$ctl" paper --quick --out "$work/paper/results.md"
+report="$work/paper/results.md"
+if [[ -s "$work/paper/figures/results-tuning-judge-sphero.svg" ]] && grep -q "built-in rater" "$report" &&
+   [[ $(grep -cE "^## [1-5]\. " "$report") -eq 5 ]] &&
+   grep -qE "^\| no transfer \| — \| — \| — \| — \| [0-9]+\.[0-9] ± [0-9]+\.[0-9] % \|" "$report" &&
+   grep -qE "^\| \*\*mean over presets × seeds\*\* \| -?[0-9]+ ± [0-9]+ \|" "$report"; then
+  echo "ok   paper report"
+else
+  echo "FAIL paper report: sections, tables or figures missing"
+  failures=$((failures + 1))
+fi
+
 if [[ $failures -ne 0 ]]; then echo "$failures comotctl checks failed"; exit 1; fi
 echo "all comotctl checks passed"

@@ -1,0 +1,311 @@
+#include "clients/comotctl/paper_experiment.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <memory>
+
+#include "clients/comotctl/cli_support.h"
+#include "clients/comotctl/platforms.h"
+#include "engine/common/rng.h"
+#include "engine/platform/trajectory_features.h"
+#include "engine/transfer/library_growth.h"
+
+namespace comot::cli {
+namespace {
+
+constexpr int kTicksPerWindow = 10;
+
+// Independent random streams of one seed. Every method sees the same placements and boid swarms
+// for the same preset, so methods are compared on paired runs.
+enum class Stream : uint64_t { kTraining = 1, kFresh, kGrowthRuns, kGrowthTuning, kTuning, kEpisode, kJudge };
+
+uint64_t StreamSeed(uint64_t seed, Stream stream, uint64_t index = 0) {
+  return Rng::Derive(Rng::Derive(seed, static_cast<uint64_t>(stream)).Next(), index).Next();
+}
+
+std::shared_ptr<SwarmPlatform> NewPlatform(const std::string& name) { return MakePlatform(name); }
+
+RobotDataset Record(const std::shared_ptr<SwarmPlatform>& platform, const std::vector<Preset>& presets, uint64_t seed,
+                    double seconds) {
+  const PlatformDescription& d = platform->description();
+  return Require(RecordPresets(presets, SimulationRunner(platform, seed), TicksFor(d, seconds)),
+                 "recording the " + d.name + " presets");
+}
+
+// Mean over ticks of |Σ v_i / |v_i|| / N: 1 when all robots head the same way, ≈ 1/√N for random
+// headings. Rows are robots × ticks of the raw features (vx, vy in columns 2–3).
+double Polarisation(const std::vector<double>& raw_rows, int robots) {
+  const size_t per_tick = static_cast<size_t>(robots) * kRawFeatureCount;
+  double sum = 0.0;
+  size_t ticks = 0;
+  for (size_t first = 0; per_tick > 0 && first + per_tick <= raw_rows.size(); first += per_tick, ++ticks) {
+    double hx = 0.0, hy = 0.0;
+    for (int r = 0; r < robots; ++r) {
+      const double vx = raw_rows[first + static_cast<size_t>(r) * kRawFeatureCount + 2];
+      const double vy = raw_rows[first + static_cast<size_t>(r) * kRawFeatureCount + 3];
+      const double speed = std::hypot(vx, vy);
+      if (speed > 0.0) hx += vx / speed, hy += vy / speed;
+    }
+    sum += std::hypot(hx, hy) / robots;
+  }
+  return ticks ? sum / static_cast<double>(ticks) : 0.0;
+}
+
+Trajectory FirstFrames(const Trajectory& t, int frames) {
+  Trajectory head;
+  head.frames.assign(t.frames.begin(), t.frames.begin() + std::min<ptrdiff_t>(frames, std::ssize(t.frames)));
+  return head;
+}
+
+double CumulativeReward(const std::vector<double>& raw_rows, int robots, const KnowledgeBase& kb,
+                        const TransferLibrary* judge) {
+  double reward = 0.0;
+  for (double f : RobotWindowFractions(raw_rows, static_cast<size_t>(robots) * kTicksPerWindow, kb, judge)) {
+    reward += Reward(f);
+  }
+  return reward;
+}
+
+DistributionSet Untransferred(const RobotDataset& data) {
+  return Require(Summarise(FeatureRowTable(data, FeatureView::kRecognition)), "summarising the robot rows");
+}
+
+// The library's own rows mapped into boid space (Fig. 7's "updated target data").
+DistributionSet Transferred(const RobotDataset& data, const TransferLibrary& lib) {
+  FeatureTable rows = FeatureRowTable(data, lib.options.view);
+  lib.FeaturesToBoids(rows.values.data(), rows.rows());
+  return Require(Summarise(rows), "summarising the transferred rows");
+}
+
+// The default options in `mode`: the libraries Fig. 6–7 compare.
+LibraryOptions DefaultIn(TransferMode mode) {
+  LibraryOptions o;
+  o.transfer.mode = mode;
+  return o;
+}
+
+// "one-shot robust": the panels differ only in extraction and mode.
+std::string PanelName(const Method& m) { return ExtractionName(m.extraction) + " " + std::string(ModeName(m.options.transfer.mode)); }
+
+// One seed's work on one platform.
+class SeedRun {
+ public:
+  SeedRun(const std::string& platform, uint64_t seed, const PaperSpec& spec, const PaperInputs& in,
+          const TransferLibrary& judge, const StepDone& done)
+      : platform_(NewPlatform(platform)), spec_(spec), in_(in), judge_(judge), done_(done) {
+    result_.platform = platform;
+    result_.description = platform_->description();
+    result_.seed = seed;
+    robots_ = result_.description.agent_count;
+    episode_ticks_ = spec.windows * kTicksPerWindow;
+    coverage_ticks_ = TicksFor(result_.description, spec.CoverageSeconds(platform));
+  }
+
+  SeedResult Run() {
+    const PlatformDescription& d = result_.description;
+    const RobotDataset training = Record(platform_, PlatformPresets(d), StreamSeed(seed(), Stream::kTraining),
+                                         spec_.record_seconds);
+    done_("recorded the presets");
+    BuildOneShot(training);
+    done_("built the one-shot libraries");
+    std::map<std::string, RobotDataset> grown;
+    for (const LibraryOptions& options : spec_.variants) grown.emplace(OptionsLabel(options), Grow(training, options));
+    Recognise();
+    done_("recognised fresh recordings");
+    Distributions(training, grown);
+    const std::vector<Preset> random = PlatformPresets(d, "random");
+    for (size_t i = 0; i < random.size(); ++i) {
+      result_.tuning.push_back(TunePreset(random[i], i));
+      done_("tuned " + random[i].name);
+    }
+    return std::move(result_);
+  }
+
+ private:
+  uint64_t seed() const { return result_.seed; }
+
+  bool HasVariant(const LibraryOptions& options) const {
+    return std::any_of(spec_.variants.begin(), spec_.variants.end(),
+                       [&](const LibraryOptions& v) { return OptionsLabel(v) == OptionsLabel(options); });
+  }
+
+  // The method's library; none for "no transfer".
+  const TransferLibrary* LibraryOf(const Method& m) const {
+    if (m.extraction == Extraction::kNone) return nullptr;
+    const std::vector<TransferLibrary>& libs = m.extraction == Extraction::kOneShot ? one_shot_ : iterative_;
+    for (size_t v = 0; v < spec_.variants.size(); ++v) {
+      if (OptionsLabel(spec_.variants[v]) == OptionsLabel(m.options)) return &libs[v];
+    }
+    throw CommandError("paper: no library was built for " + m.Label());
+  }
+
+  void BuildOneShot(const RobotDataset& training) {
+    for (const LibraryOptions& options : spec_.variants) {
+      one_shot_.push_back(Require(BuildLibrary(in_.source, training, result_.description, options), "one-shot library"));
+      result_.build_seconds.push_back(one_shot_.back().metrics.build_seconds);
+    }
+    result_.one_shot_robot_rows = one_shot_.empty() ? 0 : one_shot_.front().metrics.robot_rows;
+  }
+
+  // Fig. 4 from the random presets of `training`; returns the grown data.
+  RobotDataset Grow(const RobotDataset& training, const LibraryOptions& options) {
+    RobotDataset initial;
+    for (const RobotBehaviour& b : training.behaviours) {
+      if (!b.collective) initial.behaviours.push_back(b);
+    }
+    GrowthSpec g;
+    g.library = options;
+    g.ticks_per_behaviour = TicksFor(result_.description, spec_.record_seconds);
+    g.seed = StreamSeed(seed(), Stream::kGrowthTuning);
+    GrowthRecord record{options, {}, false};
+    const TunerFactory comot = [this](uint64_t) { return std::make_unique<ComotTuner>(in_.policy); };
+    const RunOnPlatform run = SimulationRunner(platform_, StreamSeed(seed(), Stream::kGrowthRuns));
+    GrowthResult grown = Require(
+        GrowLibrary(in_.source, std::move(initial), result_.description, run, comot, in_.kb, g,
+                    [&](const GrowthIteration& it, const RobotDataset& data) {
+                      result_.build_seconds.push_back(it.library.metrics.build_seconds);
+                      if (it.iteration == 0) return Status::Ok();
+                      result_.tune_seconds.push_back(it.tuning.seconds);
+                      const RobotBehaviour& added = data.behaviours.back();
+                      record.steps.push_back({it.tuned_from, it.tuning.boid_chosen[Param::kWa],
+                                              it.tuning.robot_chosen[Param::kWa], it.tuned_structured_fraction,
+                                              RobotStructuredFraction(added.raw_rows, in_.kb, &judge_),
+                                              Polarisation(added.raw_rows, robots_)});
+                      return Status::Ok();
+                    }),
+        "iterative library (" + OptionsLabel(options) + ")");
+    record.balanced = grown.balanced;
+    result_.growth.push_back(std::move(record));
+    iterative_.push_back(std::move(grown.library));
+    done_("grew " + OptionsLabel(options));
+    return std::move(grown.data);
+  }
+
+  // Table 3 on recordings the libraries never saw. Configuration transfer does not touch the
+  // feature mapping, so one-shot libraries differing only in it recognise identically: one row.
+  void Recognise() {
+    const RobotDataset fresh = Record(platform_, PlatformPresets(result_.description), StreamSeed(seed(), Stream::kFresh),
+                                      spec_.record_seconds);
+    std::vector<Method> methods = {Method{}};
+    for (const LibraryOptions& o : spec_.variants) {
+      if (o.configuration == ConfigurationTransfer::kAlgorithm1) methods.push_back({Extraction::kOneShot, o});
+    }
+    for (const LibraryOptions& o : spec_.variants) methods.push_back({Extraction::kIterative, o});
+    for (const Method& m : methods) result_.recognition.push_back({m, EvaluateRecognition(fresh, in_.kb, LibraryOf(m))});
+    for (const RobotBehaviour& b : fresh.behaviours) result_.fresh_polarisation.push_back(Polarisation(b.raw_rows, robots_));
+  }
+
+  void Distributions(const RobotDataset& training, const std::map<std::string, RobotDataset>& grown) {
+    std::vector<DistributionPanel>& panels = result_.distributions;
+    panels.push_back({"boid source", Mix(in_.source.features.at(FeatureView::kRecognition), 0.5), true});
+    panels.push_back({"robot presets", Untransferred(training), true});
+    for (TransferMode mode : {TransferMode::kRobust, TransferMode::kPaper}) {
+      const Method m{Extraction::kOneShot, DefaultIn(mode)};
+      if (HasVariant(m.options)) panels.push_back({PanelName(m), Transferred(training, *LibraryOf(m)), true});
+    }
+    for (TransferMode mode : {TransferMode::kRobust, TransferMode::kPaper}) {
+      const Method m{Extraction::kIterative, DefaultIn(mode)};
+      const auto data = grown.find(OptionsLabel(m.options));
+      if (data == grown.end()) continue;
+      panels.push_back({PanelName(m) + ": its rows untransferred", Untransferred(data->second), false});
+      panels.push_back({PanelName(m), Transferred(data->second, *LibraryOf(m)), true});
+    }
+  }
+
+  struct Judged {
+    BehaviourRun run;
+    std::vector<double> rows;  // the episode's raw feature rows
+  };
+
+  // Runs a configuration from preset `index`'s placement, judges its episode and measures coverage.
+  Judged RunBehaviour(size_t index, const SwarmParams& params, const TransferLibrary* own, bool covered) {
+    const int ticks = covered ? std::max(episode_ticks_, coverage_ticks_) : episode_ticks_;
+    const Trajectory run = Require(SimulationRunner(platform_, StreamSeed(seed(), Stream::kEpisode, index))(params, ticks),
+                                   "running a behaviour on " + result_.description.name);
+    Judged j;
+    j.rows = TrajectoryFeatures(FirstFrames(run, episode_ticks_), params);
+    j.run.robot_params = params;
+    j.run.own_reward = CumulativeReward(j.rows, robots_, in_.kb, own);
+    j.run.judge_reward = CumulativeReward(j.rows, robots_, in_.kb, &judge_);
+    j.run.polarisation = Polarisation(j.rows, robots_);
+    if (covered) {
+      j.run.has_coverage = true;
+      j.run.coverage = MeasureCoverage(FirstFrames(run, coverage_ticks_), result_.description);
+    }
+    return j;
+  }
+
+  PresetTuning TunePreset(const Preset& preset, size_t index) {
+    PresetTuning t;
+    t.preset = preset.name;
+    const Judged untuned = RunBehaviour(index, preset.params, nullptr, true);
+    t.untuned = untuned.run;
+    for (const Method& m : spec_.tuned) {
+      const TransferLibrary* lib = LibraryOf(m);
+      t.untuned_own_rewards.push_back(CumulativeReward(untuned.rows, robots_, in_.kb, lib));
+      ComotTuner tuner(in_.policy);
+      const RobotTuning tuning = TuneRobot(lib, result_.description, preset.params, tuner, in_.kb, BoidSpaceTuning{},
+                                           StreamSeed(seed(), Stream::kTuning, index));
+      result_.tune_seconds.push_back(tuning.seconds);
+      const bool covered = std::find(spec_.covered.begin(), spec_.covered.end(), m) != spec_.covered.end();
+      BehaviourRun run = RunBehaviour(index, tuning.robot_chosen, lib, covered).run;
+      run.steps = static_cast<int>(tuning.boid_trace.size());
+      run.tune_seconds = tuning.seconds;
+      t.tuned.push_back(std::move(run));
+    }
+    return t;
+  }
+
+  std::shared_ptr<SwarmPlatform> platform_;
+  const PaperSpec& spec_;
+  const PaperInputs& in_;
+  const TransferLibrary& judge_;
+  const StepDone& done_;
+  SeedResult result_;
+  int robots_ = 0, episode_ticks_ = 0, coverage_ticks_ = 0;
+  std::vector<TransferLibrary> one_shot_, iterative_;  // aligned with spec_.variants
+};
+
+}  // namespace
+
+std::string ExtractionName(Extraction extraction) {
+  switch (extraction) {
+    case Extraction::kNone: return "no transfer";
+    case Extraction::kOneShot: return "one-shot";
+    case Extraction::kIterative: return "iterative";
+  }
+  return "no transfer";
+}
+
+std::string OptionsLabel(const LibraryOptions& o) {
+  return std::string(ModeName(o.transfer.mode)) + " " + std::string(SelectionName(o.transfer.selection)) + " " +
+         std::string(ViewName(o.view)) + " " + std::string(ConfigurationTransferName(o.configuration));
+}
+
+std::string Method::Label() const {
+  return extraction == Extraction::kNone ? ExtractionName(extraction) : ExtractionName(extraction) + " " + OptionsLabel(options);
+}
+
+double PaperSpec::CoverageSeconds(const std::string& platform) const {
+  return platform == "pioneer" ? pioneer_coverage_seconds : sphero_coverage_seconds;
+}
+
+int StepsPerSeed(const PaperSpec& spec, const PlatformDescription& platform) {
+  // recording, one-shot builds, one growth per variant, recognition, one tuning per random preset
+  return 3 + static_cast<int>(spec.variants.size() + PlatformPresets(platform, "random").size());
+}
+
+TransferLibrary BuildReferenceJudge(const std::string& platform, const PaperSpec& spec, const PaperInputs& in) {
+  const std::shared_ptr<SwarmPlatform> p = NewPlatform(platform);
+  const RobotDataset data = Record(p, PlatformPresets(p->description()), StreamSeed(spec.judge_seed, Stream::kJudge),
+                                   spec.record_seconds);
+  return Require(BuildLibrary(in.source, data, p->description(), LibraryOptions{}), "reference judge");
+}
+
+SeedResult RunPaperSeed(const std::string& platform, uint64_t seed, const PaperSpec& spec, const PaperInputs& in,
+                        const TransferLibrary& judge, const StepDone& done) {
+  return SeedRun(platform, seed, spec, in, judge, done).Run();
+}
+
+}  // namespace comot::cli
