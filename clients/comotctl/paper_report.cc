@@ -784,8 +784,8 @@ std::string TimingsSection(const std::vector<std::string>& platforms, const std:
         "growth).\n\n"
      << table.Render()
      << "The 4 M-row boid-side build, the transfer throughput and the per-row latency come from "
-        "`build/bench/transfer_bench` (`make bench`): see its figures in the README's \"Measured figures\" "
-        "(placeholder until that bench's numbers are recorded there).\n\n";
+        "`build/bench/transfer_bench` (`make bench`): its latest figures are in the README's \"Measured figures\" "
+        "(\"Transfer\").\n\n";
   return md.str();
 }
 

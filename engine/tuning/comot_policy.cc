@@ -55,7 +55,7 @@ Result<ComotPolicy> ComotPolicy::FromJson(std::string_view text, const Knowledge
                                           const PlatformDescription& platform) {
   const nlohmann::json json = nlohmann::json::parse(text, nullptr, false);
   if (json.is_discarded() || !json.is_object()) return Invalid("not a JSON object");
-  if (json.value("format", "") != kFormat) return Invalid("field 'format' must be \"" + std::string(kFormat) + "\"");
+  if (!json.contains("format") || json["format"] != kFormat) return Invalid("field 'format' must be \"" + std::string(kFormat) + "\"");
   for (const char* field : {"layer_sizes", "weights", "log_std", "bounds", "omega_fraction", "knowledge_base_hash"}) {
     if (!json.contains(field)) return Invalid(std::string("missing field '") + field + "'");
   }
