@@ -23,7 +23,14 @@ build: deps
 	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release
 	cmake --build $(BUILD_DIR) -j $(JOBS)
 
+# Starts comotd with the artefacts built into it (database ./var/comot.db; reads open, mutating
+# calls need COMOT_TOKEN); it prints its gRPC and HTTP addresses and serves until Ctrl-C.
 run: build
+	$(BUILD_DIR)/server/comotd --allow-anonymous-reads
+
+# The engine demonstration (what `make run` did before the server).
+.PHONY: demo
+demo: build
 	$(COMOTCTL) demo
 
 test: build

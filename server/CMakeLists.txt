@@ -98,3 +98,20 @@ add_executable(comotd comotd_main.cc)
 target_link_libraries(comotd PRIVATE comot_server spdlog::spdlog)
 target_compile_definitions(comotd PRIVATE COMOT_VERSION="${PROJECT_VERSION}")
 comot_warnings(comotd)
+
+if(COMOT_BUILD_TESTS)
+  # comotd end to end on loopback: in-process servers over temporary SQLite files, real gRPC and
+  # HTTP clients, and the simulated Sphero swarm as the robots behind test gateways and live tuning.
+  function(comot_integration_test name)
+    add_executable(${name} ${name}.cc)
+    target_link_libraries(${name} PRIVATE comot_server comot_server_test_support comot_sphero
+                          GTest::gtest_main GTest::gmock)
+    target_compile_definitions(${name} PRIVATE COMOT_VERSION="${PROJECT_VERSION}"
+                               COMOTD_BINARY="$<TARGET_FILE:comotd>")
+    comot_warnings(${name})
+    gtest_discover_tests(${name} TEST_PREFIX "comotd." DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 60)
+  endfunction()
+
+  comot_integration_test(api_integration_test)
+  comot_integration_test(growth_integration_test)
+endif()
