@@ -114,4 +114,6 @@ if(COMOT_BUILD_TESTS)
 
   comot_integration_test(api_integration_test)
   comot_integration_test(growth_integration_test)
+  comot_integration_test(comotd_process_integration_test)
+  add_dependencies(comotd_process_integration_test comotd)
 endif()
