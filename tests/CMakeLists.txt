@@ -27,3 +27,9 @@ target_link_libraries(platform_json_test PRIVATE comot_sphero comot_bundled_data
 
 add_test(NAME comotctl_cli COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/comotctl_test.sh $<TARGET_FILE:comotctl>)
 set_tests_properties(comotctl_cli PROPERTIES TIMEOUT 300)
+if(TARGET comotd)
+  add_test(NAME comotctl_server_cli
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/comotctl_server_test.sh $<TARGET_FILE:comotctl> $<TARGET_FILE:comotd>
+                   $<TARGET_FILE:server_test_gateway>)
+  set_tests_properties(comotctl_server_cli PROPERTIES TIMEOUT 300)
+endif()

@@ -35,5 +35,6 @@ void AddPolicyCommands(CLI::App& app, const GlobalOptions& global);
 void AddPlatformCommands(CLI::App& app, const GlobalOptions& global);
 void AddTransferCommands(CLI::App& app, const GlobalOptions& global);
 void AddPaperCommands(CLI::App& app, const GlobalOptions& global);
+void AddServerCommands(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace comot::cli
