@@ -20,3 +20,8 @@ comot_warnings(tuning_bench)
 add_executable(transfer_bench transfer_bench.cc)
 target_link_libraries(transfer_bench PRIVATE comot_engine comot_bundled_data comot_sphero)
 comot_warnings(transfer_bench)
+
+# comotd on loopback: telemetry ingest, memory over a sustained ingest run, Tune latency, HTTP rate.
+add_executable(server_bench server_bench.cc)
+target_link_libraries(server_bench PRIVATE comot_server comot_sphero CLI11::CLI11)
+comot_warnings(server_bench)

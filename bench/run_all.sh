@@ -9,3 +9,4 @@ build=${1:-build}
 "$build/bench/tuning_bench"
 "$build/bench/transfer_bench"
 "$build/bench/knowledge_base_bench"
+"$build/bench/server_bench"

@@ -51,11 +51,7 @@ class Comotd {
   // Where the front ends listen, with the ports actually bound ("127.0.0.1:50051", "http://…").
   const std::string& grpc_address() const { return grpc_address_; }
   const std::string& http_address() const { return http_address_; }
-  int grpc_port() const { return grpc_->port(); }
   int http_port() const { return http_->port(); }
-  bool ready() const { return ready_; }
-
-  ServerMetrics& metrics() { return metrics_; }
 
   // Stops serving in the order above; the core and the store close when the object is destroyed.
   // Idempotent.

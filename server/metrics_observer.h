@@ -2,7 +2,9 @@
 // The core reports events — a window judged, a tune, an active library changed, a job moving
 // between states — and this turns them into comot_telemetry_*, comot_tune_*, comot_library_* and
 // comot_jobs. Gauges that describe state rather than events (library versions, jobs by state) are
-// seeded from the store once at start, then kept current by the hooks.
+// seeded from the store once at start, then kept current by the hooks. comot_library_behaviours
+// counts the behaviours of each platform's active library by label (random, collective): what tuning
+// through it stands on.
 #pragma once
 
 #include <cstdint>
