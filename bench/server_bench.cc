@@ -5,7 +5,8 @@
 //  - memory: the process's RSS (/proc/self/status) before and after that sustained ingest run — flat
 //    means no growth with the data ingested (the figure is over 5 minutes: --ingest-seconds 300);
 //  - Tune latency with 8 concurrent clients, p50 / p99, target p99 ≤ 100 ms;
-//  - HTTP GET /v1/platforms, requests per second over keep-alive connections.
+//  - HTTP GET /v1/platforms, requests per second over keep-alive connections, on a fresh database
+//    and again after the ingest run has stored its windows.
 // Client and server share the machine's cores, so every figure is a lower bound for the server.
 //   server_bench [--ingest-seconds 30] [--ingest-streams 2] [--window-frames 10]
 //                [--tune-clients 8] [--tune-calls 50] [--http-clients 4] [--http-seconds 5]
@@ -228,6 +229,18 @@ std::uint64_t HttpGetLoop(int port, const std::string& target, double seconds) {
   return answered;
 }
 
+// GET /v1/platforms from `clients` keep-alive connections for `seconds`: answers per second.
+double HttpRate(int port, int clients, double seconds) {
+  std::atomic<std::uint64_t> answered{0};
+  std::vector<std::thread> threads;
+  const auto start = Clock::now();
+  for (int c = 0; c < clients; ++c) {
+    threads.emplace_back([&] { answered += HttpGetLoop(port, "/v1/platforms", seconds); });
+  }
+  for (std::thread& thread : threads) thread.join();
+  return static_cast<double>(answered.load()) / SecondsSince(start);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -263,6 +276,10 @@ int main(int argc, char** argv) {
   auto library = v1::LibraryService::NewStub(channel);
   auto telemetry = v1::TelemetryService::NewStub(channel);
 
+  std::printf("HTTP GET /v1/platforms, %d keep-alive clients, fresh database: %.0f requests/s\n", http_clients,
+              HttpRate((*server)->http_port(), http_clients, http_seconds));
+  std::fflush(stdout);
+
   const v1::TelemetryWindow templ = PioneerWindow(FindBehaviour(*library, "pioneer3dx", "PR1").id(), window_frames);
   Ingest(channel, templ, ingest_streams, 2.0, "warmup");
   const double rss_before = RssMiB();
@@ -284,15 +301,8 @@ int main(int argc, char** argv) {
               tune_clients, tunes.size(), bench::Percentile(tunes, 0.5), bench::Percentile(tunes, 0.99));
   std::fflush(stdout);
 
-  std::atomic<std::uint64_t> answered{0};
-  std::vector<std::thread> clients;
-  const auto http_start = Clock::now();
-  for (int c = 0; c < http_clients; ++c) {
-    clients.emplace_back([&] { answered += HttpGetLoop((*server)->http_port(), "/v1/platforms", http_seconds); });
-  }
-  for (std::thread& client : clients) client.join();
-  std::printf("HTTP GET /v1/platforms, %d keep-alive clients: %.0f requests/s\n", http_clients,
-              static_cast<double>(answered.load()) / SecondsSince(http_start));
+  std::printf("HTTP GET /v1/platforms, %d keep-alive clients, after the ingest run: %.0f requests/s\n", http_clients,
+              HttpRate((*server)->http_port(), http_clients, http_seconds));
 
   (*server)->Shutdown(std::chrono::seconds(5));
   server->reset();
