@@ -7,6 +7,7 @@
 
 #include <condition_variable>
 #include <mutex>
+#include <thread>
 #include <nlohmann/json.hpp>
 
 #include "server/core/core_test_support.h"
@@ -181,6 +182,15 @@ TEST_F(GrowthTest, GrowthTunesEveryRandomBehaviourUntilTheCountsBalance) {
   EXPECT_EQ(tuned->label, "collective");
   EXPECT_TRUE(Validate(SpheroPlatform(), tuned->params).ok());
   EXPECT_EQ(core().platforms().GetPlatform(kSphero)->behaviours.collective, 12);
+  // The worker tells the observer right after the store has the final state, which is what
+  // WaitUntilFinal sees, so give it a moment.
+  for (int i = 0; i < 500; ++i) {
+    {
+      std::lock_guard lock(observer_.mutex);
+      if (observer_.jobs.size() >= 3) break;
+    }
+    std::this_thread::sleep_for(10ms);
+  }
   {
     std::lock_guard lock(observer_.mutex);
     EXPECT_EQ(observer_.jobs,
