@@ -570,7 +570,8 @@ TEST_F(ApiTest, TuneLiveTunesWithTheRobotsInTheLoop) {
     EXPECT_DOUBLE_EQ(client.proposals()[0].run_seconds(), 2.5);  // ten Sphero control ticks
     // The answer is the best-rewarded proposal.
     const auto best = std::max_element(result->reward_trace().begin(), result->reward_trace().end());
-    const v1::TuneLiveProposal& best_proposal = client.proposals()[static_cast<size_t>(best - result->reward_trace().begin())];
+    const v1::TuneLiveProposal& best_proposal =
+        client.proposals()[static_cast<size_t>(best - result->reward_trace().begin())];
     EXPECT_EQ(Json(best_proposal.robot_params()), Json(result->robot_params()));
     EXPECT_EQ(Json(best_proposal.boid_params()), Json(result->boid_params()));
   }
@@ -609,8 +610,10 @@ TEST_F(ApiTest, MetricsCountWhatHappened) {
   const TestHttpResponse metrics = Http("GET", "/metrics", "", "");
   ASSERT_EQ(metrics.status, 200);
   EXPECT_THAT(metrics.body, HasSubstr("comot_build_info{version=\"" COMOT_VERSION "\"} 1"));
-  EXPECT_THAT(metrics.body, HasSubstr(R"(comot_requests_total{code="OK",method="comot.v1.TelemetryService/Upload",transport="grpc"} 1)"));
-  EXPECT_THAT(metrics.body, HasSubstr(R"(comot_requests_total{code="NOT_FOUND",method="comot.v1.LibraryService/GetPlatform",transport="http"} 1)"));
+  EXPECT_THAT(metrics.body, HasSubstr("comot_requests_total{code=\"OK\",method=\"comot.v1.TelemetryService/Upload\","
+                                      "transport=\"grpc\"} 1"));
+  EXPECT_THAT(metrics.body, HasSubstr("comot_requests_total{code=\"NOT_FOUND\",method=\"comot.v1.LibraryService/"
+                                      "GetPlatform\",transport=\"http\"} 1"));
   EXPECT_THAT(metrics.body, HasSubstr(R"(comot_telemetry_windows_total{result="accepted"} 12)"));
   EXPECT_THAT(metrics.body, HasSubstr("comot_telemetry_frames_total 480"));
   EXPECT_THAT(metrics.body, HasSubstr("comot_tune_steps_count 1"));

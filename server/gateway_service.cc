@@ -127,7 +127,9 @@ class GatewayLink {
     }
     // A run nobody waits for any more (it timed out, its job was cancelled) is normal; the gateway
     // needs no answer to a RunResult.
-    if (!reported.ok()) spdlog::debug("gateway {}: run result not used: {}", session_.registration().gateway_id, reported.message());
+    if (!reported.ok()) {
+      spdlog::debug("gateway {}: run result not used: {}", session_.registration().gateway_id, reported.message());
+    }
   }
 
   grpc::ServerContext& context_;

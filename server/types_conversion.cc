@@ -134,7 +134,6 @@ void ToProto(const BehaviourInfo& behaviour, v1::Behaviour* out) {
   out->set_platform(b.platform);
   out->set_name(b.name);
   out->set_origin(b.origin == "preset"      ? v1::BEHAVIOUR_ORIGIN_PRESET
-                  : b.origin == "sampled"   ? v1::BEHAVIOUR_ORIGIN_SAMPLED
                   : b.origin == "tuned"     ? v1::BEHAVIOUR_ORIGIN_TUNED
                   : b.origin == "telemetry" ? v1::BEHAVIOUR_ORIGIN_TELEMETRY
                                             : v1::BEHAVIOUR_ORIGIN_UNSPECIFIED);
