@@ -78,6 +78,9 @@ Result<std::unique_ptr<HttpServer>> HttpServer::Start(const HttpServerOptions& o
                                  // A client that stalls mid-request must not hold a thread for long.
                                  "request_timeout_ms", "30000",
                                  "enable_keep_alive", "yes",
+                                 // Without it Nagle's algorithm and the client's delayed ACK hold every
+                                 // keep-alive reply ~40 ms (92 requests/s instead of ~3 700).
+                                 "tcp_nodelay", "1",
                                  nullptr};
   mg_callbacks callbacks{};
   callbacks.log_message = &HttpServer::LogMessage;
