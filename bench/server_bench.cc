@@ -28,7 +28,7 @@
 #include <CLI/CLI.hpp>
 #include <grpcpp/grpcpp.h>
 
-#include "bench/percentile.h"
+#include "engine/common/quantile.h"
 #include "comot/v1/library.grpc.pb.h"
 #include "comot/v1/telemetry.grpc.pb.h"
 #include "comot/v1/tuning.grpc.pb.h"
@@ -298,7 +298,7 @@ int main(int argc, char** argv) {
   const std::vector<double> tunes =
       TuneLatencies(channel, FindBehaviour(*library, "spherobolt", "SR1").params(), tune_clients, tune_calls);
   std::printf("Tune over gRPC, %d concurrent clients, %zu calls: p50 %.1f ms, p99 %.1f ms (target p99 <= 100 ms)\n",
-              tune_clients, tunes.size(), bench::Percentile(tunes, 0.5), bench::Percentile(tunes, 0.99));
+              tune_clients, tunes.size(), Quantile(tunes, 0.5), Quantile(tunes, 0.99));
   std::fflush(stdout);
 
   std::printf("HTTP GET /v1/platforms, %d keep-alive clients, after the ingest run: %.0f requests/s\n", http_clients,

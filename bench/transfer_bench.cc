@@ -11,7 +11,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "bench/percentile.h"
+#include "engine/common/quantile.h"
 #include "data/bundled_data.h"
 #include "engine/platform/param_sampling.h"
 #include "engine/recognition/dataset_generator.h"
@@ -117,6 +117,6 @@ int main(int argc, char** argv) {
   }
   std::printf("robot tuning through the library: p50 %.2f ms  p99 %.2f ms  max %.2f ms (%d Sphero starts, budget 10; "
               "target p99 <= 100 ms; paper < 10 s)\n",
-              bench::Percentile(latency, 0.5), bench::Percentile(latency, 0.99), bench::Percentile(latency, 1.0), starts);
+              Quantile(latency, 0.5), Quantile(latency, 0.99), Quantile(latency, 1.0), starts);
   return 0;
 }

@@ -8,7 +8,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "bench/percentile.h"
+#include "engine/common/quantile.h"
 #include "data/bundled_data.h"
 #include "engine/platform/param_sampling.h"
 #include "engine/tuning/comot_policy.h"
@@ -22,7 +22,6 @@ using Clock = std::chrono::steady_clock;
 
 int main(int argc, char** argv) {
   using namespace comot;
-  using bench::Percentile;
   int starts = 500;
   if (argc == 3 && std::string(argv[1]) == "--starts") starts = std::atoi(argv[2]);
   Result<KnowledgeBase> kb = KnowledgeBase::FromJson(embedded::KnowledgeBaseJson());
@@ -68,7 +67,7 @@ int main(int argc, char** argv) {
       latency.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
     }
     std::printf("tune %-13s p50 %.2f ms  p99 %.2f ms  max %.2f ms  (%d starts, budget 10)\n", tuner->name().c_str(),
-                Percentile(latency, 0.5), Percentile(latency, 0.99), Percentile(latency, 1.0), starts);
+                Quantile(latency, 0.5), Quantile(latency, 0.99), Quantile(latency, 1.0), starts);
   }
   return 0;
 }

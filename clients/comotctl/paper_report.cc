@@ -9,6 +9,7 @@
 #include "clients/comotctl/cli_support.h"
 #include "clients/comotctl/platforms.h"
 #include "clients/comotctl/svg_chart.h"
+#include "engine/common/quantile.h"
 
 namespace comot::cli {
 namespace {
@@ -40,14 +41,6 @@ class Sample {
  private:
   std::vector<double> values_;
 };
-
-// Nearest-rank percentile (q in [0, 1]).
-double Percentile(std::vector<double> values, double q) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const size_t rank = static_cast<size_t>(std::ceil(q * static_cast<double>(values.size())));
-  return values[std::clamp<size_t>(rank, 1, values.size()) - 1];
-}
 
 class MdTable {
  public:
@@ -422,8 +415,8 @@ std::string StepsTable(const PaperSpec& spec, const std::vector<const SeedResult
         seconds.push_back(pt.tuned[m].tune_seconds);
       }
     }
-    table.Add({TunedLabel(spec.tuned[m]), Fixed(steps.Mean(), 1), Fixed(1e3 * Percentile(seconds, 0.5), 1) + " ms",
-               Fixed(1e3 * Percentile(seconds, 0.99), 1) + " ms", "< 10 steps, < 10 s"});
+    table.Add({TunedLabel(spec.tuned[m]), Fixed(steps.Mean(), 1), Fixed(1e3 * Quantile(seconds, 0.5), 1) + " ms",
+               Fixed(1e3 * Quantile(seconds, 0.99), 1) + " ms", "< 10 steps, < 10 s"});
   }
   return table.Render();
 }
@@ -769,9 +762,9 @@ std::string TimingsSection(const std::vector<std::string>& platforms, const std:
       tunes.insert(tunes.end(), r->tune_seconds.begin(), r->tune_seconds.end());
       rows = r->one_shot_robot_rows;
     }
-    table.Add({platform, std::to_string(builds.size()), std::to_string(rows), Fixed(1e3 * Percentile(builds, 0.5), 2) + " ms",
-               Fixed(1e3 * Percentile(builds, 0.99), 2) + " ms", std::to_string(tunes.size()),
-               Fixed(1e3 * Percentile(tunes, 0.5), 1) + " ms", Fixed(1e3 * Percentile(tunes, 0.99), 1) + " ms",
+    table.Add({platform, std::to_string(builds.size()), std::to_string(rows), Fixed(1e3 * Quantile(builds, 0.5), 2) + " ms",
+               Fixed(1e3 * Quantile(builds, 0.99), 2) + " ms", std::to_string(tunes.size()),
+               Fixed(1e3 * Quantile(tunes, 0.5), 1) + " ms", Fixed(1e3 * Quantile(tunes, 0.99), 1) + " ms",
                "Algorithm 1 ≈ 10 min; tuning < 10 s; transfer of a new sample ≤ 10 s"});
   }
   std::ostringstream md;

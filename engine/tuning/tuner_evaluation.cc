@@ -6,6 +6,7 @@
 #include <cmath>
 #include <thread>
 
+#include "engine/common/quantile.h"
 #include "engine/platform/param_sampling.h"
 #include "engine/recognition/window_scoring.h"
 
@@ -38,15 +39,6 @@ StartOutcome RunStart(const TunerFactory& make_tuner, const KnowledgeBase& kb,
   outcome.rater_structured = episode.rater_structured_share();
   outcome.success = outcome.episode_reward >= spec.success_reward;
   return outcome;
-}
-
-double Quantile(std::vector<double> values, double q) {
-  if (values.empty()) return 0.0;
-  std::sort(values.begin(), values.end());
-  const double position = q * static_cast<double>(values.size() - 1);
-  const auto lower = static_cast<size_t>(position);
-  const size_t upper = std::min(lower + 1, values.size() - 1);
-  return values[lower] + (values[upper] - values[lower]) * (position - static_cast<double>(lower));
 }
 
 }  // namespace
