@@ -201,7 +201,14 @@ TEST_F(ApiTest, MutationsAnswerTheSameOverGrpcAndHttp) {
     EXPECT_EQ(by_grpc.version(), 2);
     EXPECT_EQ(by_grpc.mode(), "paper");
     EXPECT_EQ(nlohmann::json::parse(http.body)["version"], "3");
-    EXPECT_EQ(Without(http.body, {"version", "createdAt"}), Without(Json(by_grpc), {"version", "createdAt"}));
+    // Two builds of the same data differ only in when they happened and how long they took.
+    EXPECT_EQ(Without(http.body, {"version", "createdAt", "metrics"}),
+              Without(Json(by_grpc), {"version", "createdAt", "metrics"}));
+    EXPECT_EQ(nlohmann::json::parse(http.body)["metrics"]["robotRows"], Without(Json(by_grpc), {})["metrics"]["robotRows"]);
+    EXPECT_GT(by_grpc.metrics().robot_rows(), 0u);
+    EXPECT_GT(by_grpc.metrics().build_seconds(), 0.0);
+    EXPECT_GT(by_grpc.window_count(), 0u);
+    EXPECT_EQ(by_grpc.balance(), "class_balanced");
   }
   {
     v1::SetActiveVersionRequest request;

@@ -17,12 +17,14 @@ GatewayRegistration RegistrationFromProto(const v1::Register& registration) {
 void ToProto(const RunJob& job, v1::RunJob* out) {
   out->set_run_id(job.run_id);
   out->set_job_id(job.job_id);
-  out->set_behaviour_id(0);
+  out->set_behaviour_id(job.behaviour_id);
   ToProto(job.params, out->mutable_params());
   out->set_seconds(job.ticks * job.tick_seconds);
   out->set_window_ticks(kWindowTicks);
   out->set_seed(job.seed);
   out->set_reset(true);
 }
+
+void ToProto(const RunCancellation& cancellation, v1::CancelRun* out) { out->set_run_id(cancellation.run_id); }
 
 }  // namespace comot::server

@@ -8,9 +8,9 @@ namespace comot::server {
 
 GatewayRegistration RegistrationFromProto(const v1::Register& registration);
 
-// The hub's runs start from a fresh placement, in ten-tick windows, and are of no stored behaviour
-// yet (growth stores the tuned behaviour once its run is in), so behaviour_id is 0 and the gateway
-// tags its windows with the run's params.
+// The hub's runs start from a fresh placement, in ten-tick windows, of a stored behaviour the gateway
+// tags its windows with.
 void ToProto(const RunJob& job, v1::RunJob* out);
+void ToProto(const RunCancellation& cancellation, v1::CancelRun* out);
 
 }  // namespace comot::server

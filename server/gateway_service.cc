@@ -5,11 +5,13 @@
 #include <mutex>
 #include <optional>
 #include <thread>
+#include <variant>
 
 #include <spdlog/spdlog.h>
 
 #include "server/gateway_conversion.h"
 #include "server/telemetry_conversion.h"
+#include "server/types_conversion.h"
 #include "server/unary_call.h"
 
 namespace comot::server {
@@ -17,8 +19,8 @@ namespace {
 
 using GatewayStream = grpc::ServerReaderWriter<v1::ServerMessage, v1::GatewayMessage>;
 
-// How often the run-job sender looks whether the connection has ended while no job comes.
-constexpr std::chrono::milliseconds kRunJobPoll(200);
+// How often the command sender looks whether the connection has ended while no command comes.
+constexpr std::chrono::milliseconds kCommandPoll(200);
 
 // One registered gateway's connection: the two directions of its stream and the windows of the run
 // it is doing.
@@ -32,21 +34,23 @@ class GatewayLink {
     return stream_.Write(message);
   }
 
-  // The sending thread: run jobs until the connection ends. When the server ends the session
-  // (shutdown, or a newer connection of the same gateway) the reader is still blocked in Read, so
-  // the call is cancelled to release it.
-  void SendRunJobs() {
+  // The sending thread: run jobs and cancellations until the connection ends. When the server ends
+  // the session (shutdown, or a newer connection of the same gateway) the reader is still blocked in
+  // Read, so the call is cancelled to release it.
+  void SendCommands() {
     while (!session_.closed() && !reading_done_) {
-      std::optional<RunJob> job = session_.NextRunJob(kRunJobPoll);
-      if (!job) continue;
-      {
-        std::lock_guard lock(run_mutex_);
-        run_id_ = job->run_id;
-        run_windows_.clear();
-        run_frames_ = 0;
-      }
+      std::optional<GatewayCommand> command = session_.NextCommand(kCommandPoll);
+      if (!command) continue;
       v1::ServerMessage message;
-      ToProto(*job, message.mutable_run_job());
+      if (const RunJob* job = std::get_if<RunJob>(&*command)) {
+        StartRun(*job);
+        ToProto(*job, message.mutable_run_job());
+      } else {
+        const RunCancellation& cancellation = std::get<RunCancellation>(*command);
+        spdlog::info("gateway {}: stopping run {}: {}", session_.registration().gateway_id, cancellation.run_id,
+                     cancellation.reason);
+        ToProto(cancellation, message.mutable_cancel_run());
+      }
       if (!Send(message)) break;
     }
     if (!reading_done_) context_.TryCancel();
@@ -57,7 +61,7 @@ class GatewayLink {
     grpc::Status status = grpc::Status::OK;
     for (v1::GatewayMessage message; stream_.Read(&message);) {
       if (message.has_window()) {
-        OnWindow(message.window());
+        OnWindow(*message.mutable_window());
       } else if (message.has_run_result()) {
         OnRunResult(message.run_result());
       } else {
@@ -74,7 +78,19 @@ class GatewayLink {
   }
 
  private:
-  void OnWindow(const v1::TelemetryWindow& window) {
+  void StartRun(const RunJob& job) {
+    std::lock_guard lock(run_mutex_);
+    run_id_ = job.run_id;
+    run_behaviour_id_ = job.behaviour_id;
+    run_params_ = job.params;
+    run_windows_.clear();
+    run_frames_ = 0;
+  }
+
+  // A window that names no behaviour, or names the run's configuration by its parameters, belongs to
+  // the run in progress, whose behaviour the server stored before sending it: filing it there keeps
+  // the run's telemetry in one place, once.
+  void OnWindow(v1::TelemetryWindow& window) {
     v1::ServerMessage message;
     v1::WindowAck* ack = message.mutable_ack();
     const std::string& gateway_id = session_.registration().gateway_id;
@@ -82,10 +98,25 @@ class GatewayLink {
       RejectedAck(window, Status::InvalidArgument("gateway_id '" + window.gateway_id() +
                                                   "' is not the id this connection registered, '" + gateway_id + "'"),
                   ack);
-    } else if (std::optional<TelemetryWindowInput> stored = telemetry_.Acknowledge(window, ack)) {
-      KeepForRun(window.sequence(), std::move(stored->frames));
+    } else {
+      if (IsOfTheRun(window)) {
+        std::lock_guard lock(run_mutex_);
+        window.set_behaviour_id(run_behaviour_id_);
+      }
+      if (std::optional<TelemetryWindowInput> stored = telemetry_.Acknowledge(window, ack)) {
+        KeepForRun(window.sequence(), std::move(stored->frames));
+      }
     }
     Send(message);
+  }
+
+  bool IsOfTheRun(const v1::TelemetryWindow& window) {
+    std::lock_guard lock(run_mutex_);
+    if (!run_id_ || run_behaviour_id_ == 0) return false;
+    if (window.behaviour_case() == v1::TelemetryWindow::BEHAVIOUR_NOT_SET) return true;
+    if (!window.has_params()) return false;
+    Result<SwarmParams> params = ParamsFromProto(window.params(), "params");
+    return params.ok() && params->values == run_params_.values;
   }
 
   void KeepForRun(std::uint64_t sequence, std::vector<TrajectoryFrame> frames) {
@@ -141,6 +172,8 @@ class GatewayLink {
 
   std::mutex run_mutex_;
   std::optional<std::string> run_id_;  // the run last sent, until its RunResult
+  std::int64_t run_behaviour_id_ = 0;   // the behaviour it runs
+  SwarmParams run_params_;              // with these parameters
   std::map<std::uint64_t, std::vector<TrajectoryFrame>> run_windows_;  // its windows by sequence
   size_t run_frames_ = 0;
 };
@@ -166,7 +199,7 @@ grpc::Status GatewayService::Connect(grpc::ServerContext* context, GatewayStream
   if (!link.Send(registered)) return grpc::Status(grpc::StatusCode::CANCELLED, "the gateway went away");
   spdlog::info("gateway {} connected: platform {}, {} robots ({})", registration.gateway_id, registration.platform,
                registration.robots, first.register_().software());
-  std::thread sender([&link] { link.SendRunJobs(); });
+  std::thread sender([&link] { link.SendCommands(); });
   const grpc::Status status = link.ReadUntilClosed();
   sender.join();
   spdlog::info("gateway {} disconnected", registration.gateway_id);

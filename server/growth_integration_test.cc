@@ -5,6 +5,7 @@
 #include <condition_variable>
 #include <deque>
 #include <mutex>
+#include <set>
 #include <thread>
 
 #include <gmock/gmock.h>
@@ -18,14 +19,21 @@ namespace {
 using ::testing::HasSubstr;
 using namespace std::chrono_literals;
 
+// How a gateway names the configuration of its windows.
+enum class WindowTag {
+  kBehaviourId,  // the RunJob's behaviour_id, as the contract asks
+  kParams,       // the run's parameters in full
+  kNothing,      // neither: the server files them under the run in progress
+};
+
 // A Sphero gateway over GatewayService.Connect. One thread reads the server's messages; another
 // runs the jobs, streaming each run's windows (paced by `window_wall_time`, the robots' time
-// compressed) and then its RunResult.
+// compressed) and then its RunResult — CANCELLED, early, when the server sends CancelRun.
 class SimulatedGateway {
  public:
   SimulatedGateway(v1::GatewayService::Stub& stub, std::string id, std::chrono::milliseconds window_wall_time,
-                   std::uint64_t first_sequence = 1)
-      : id_(std::move(id)), window_wall_time_(window_wall_time), next_sequence_(first_sequence),
+                   std::uint64_t first_sequence = 1, WindowTag tag = WindowTag::kBehaviourId)
+      : id_(std::move(id)), window_wall_time_(window_wall_time), tag_(tag), next_sequence_(first_sequence),
         context_(Context(kToken, std::chrono::seconds(60))), stream_(stub.Connect(context_.get())) {}
 
   ~SimulatedGateway() { Disconnect(); }
@@ -65,6 +73,7 @@ class SimulatedGateway {
   }
 
   int runs() const { return runs_; }
+  int cancelled_runs() const { return cancelled_runs_; }
   int accepted_windows() const { return accepted_; }
   std::uint64_t last_sequence() const { return next_sequence_ - 1; }
 
@@ -78,6 +87,9 @@ class SimulatedGateway {
         std::lock_guard lock(mutex_);
         jobs_.push_back(message.run_job());
         changed_.notify_all();
+      } else if (message.has_cancel_run()) {
+        std::lock_guard lock(mutex_);
+        cancelled_.insert(message.cancel_run().run_id());
       }
     }
     std::lock_guard lock(mutex_);
@@ -112,12 +124,21 @@ class SimulatedGateway {
     result.set_first_sequence(next_sequence_);
     for (size_t start = 0; start < frames.size(); start += job.window_ticks()) {
       std::this_thread::sleep_for(window_wall_time_);
+      if (Cancelled(job.run_id())) {
+        result.set_last_sequence(next_sequence_ - 1);
+        result.set_outcome(v1::RunResult::CANCELLED);
+        v1::GatewayMessage message;
+        *message.mutable_run_result() = result;
+        if (stream_->Write(message)) ++cancelled_runs_;
+        return;
+      }
       v1::GatewayMessage message;
       v1::TelemetryWindow* window = message.mutable_window();
       window->set_gateway_id(id_);
       window->set_sequence(next_sequence_++);
       window->set_platform(std::string(kSphero));
-      *window->mutable_params() = job.params();
+      if (tag_ == WindowTag::kBehaviourId) window->set_behaviour_id(job.behaviour_id());
+      if (tag_ == WindowTag::kParams) *window->mutable_params() = job.params();
       const size_t end = std::min(frames.size(), start + job.window_ticks());
       AddFrames({frames.begin() + static_cast<std::ptrdiff_t>(start), frames.begin() + static_cast<std::ptrdiff_t>(end)},
                 window->mutable_frames());
@@ -131,8 +152,14 @@ class SimulatedGateway {
     if (stream_->Write(message)) ++runs_;
   }
 
+  bool Cancelled(const std::string& run_id) {
+    std::lock_guard lock(mutex_);
+    return cancelled_.contains(run_id);
+  }
+
   const std::string id_;
   const std::chrono::milliseconds window_wall_time_;
+  const WindowTag tag_;
   std::atomic<std::uint64_t> next_sequence_;
   std::unique_ptr<grpc::ClientContext> context_;
   std::unique_ptr<grpc::ClientReaderWriter<v1::GatewayMessage, v1::ServerMessage>> stream_;
@@ -140,8 +167,10 @@ class SimulatedGateway {
   std::mutex mutex_;
   std::condition_variable changed_;
   std::deque<v1::RunJob> jobs_;
+  std::set<std::string> cancelled_;
   bool stopping_ = false;
   std::atomic<int> runs_{0};
+  std::atomic<int> cancelled_runs_{0};
   std::atomic<int> accepted_{0};
   bool finished_ = false;
   grpc::Status status_;
@@ -208,7 +237,7 @@ TEST_F(GrowthTest, ConnectChecksTheRegistration) {
 // streams each run 50× faster than real time, so progress shows within a second and the job is
 // cancelled long before it could end.
 TEST_F(GrowthTest, AGrowthJobReportsProgressAndCanBeCancelled) {
-  SimulatedGateway gateway(*gateway_, "sphero-lab", 50ms);
+  SimulatedGateway gateway(*gateway_, "sphero-lab", 50ms, 1, WindowTag::kNothing);
   const std::optional<v1::Registered> registered = gateway.Register();
   ASSERT_TRUE(registered.has_value());
   EXPECT_EQ(registered->last_acknowledged_sequence(), 0u);
@@ -236,6 +265,8 @@ TEST_F(GrowthTest, AGrowthJobReportsProgressAndCanBeCancelled) {
     if (!cancel_sent && job.progress() > 0.0) {
       EXPECT_EQ(job.state(), v1::Job::RUNNING);
       EXPECT_THAT(job.message(), HasSubstr("iteration 1 of 6"));
+      // Cancel while the second run is on the gateway (each 20 s run streams eight windows).
+      for (int i = 0; i < 500 && gateway.accepted_windows() <= 8; ++i) std::this_thread::sleep_for(10ms);
       v1::CancelJobRequest cancel;
       cancel.set_job_id(started.id());
       v1::Job answer;
@@ -275,6 +306,19 @@ TEST_F(GrowthTest, AGrowthJobReportsProgressAndCanBeCancelled) {
 
   ExpectSameAnswer(grpc::Status::OK, GetJob(started.id()), Http("GET", "/v1/jobs/" + started.id()));
   EXPECT_GT(gateway.accepted_windows(), 0);
+  // The run in progress when the job was cancelled was stopped on the gateway.
+  for (int i = 0; i < 500 && gateway.cancelled_runs() == 0; ++i) std::this_thread::sleep_for(10ms);
+  EXPECT_EQ(gateway.cancelled_runs(), 1);
+  // Untagged windows were filed under the runs' tuned behaviours, each once — eight 10-tick windows
+  // per completed 20 s run, plus those of the stopped run — and no behaviour of origin TELEMETRY
+  // appeared.
+  std::uint64_t tuned_windows = 0;
+  for (const v1::Behaviour& b : Behaviours()) {
+    EXPECT_NE(b.origin(), v1::BEHAVIOUR_ORIGIN_TELEMETRY) << b.name();
+    if (b.origin() == v1::BEHAVIOUR_ORIGIN_TUNED) tuned_windows += b.window_count();
+  }
+  EXPECT_GE(tuned_windows, 8u * last.result().steps());
+  EXPECT_EQ(tuned_windows, static_cast<std::uint64_t>(gateway.accepted_windows()));
 
   // A reconnecting gateway learns where to resume.
   ASSERT_TRUE(gateway.Disconnect().ok());
@@ -313,6 +357,24 @@ TEST_F(GrowthTest, AGrowthJobRunsUntilTheLibraryIsBalanced) {
   ASSERT_TRUE(library_->GetPlatform(Context().get(), request, &platform).ok());
   EXPECT_EQ(platform.behaviours().collective(), 6u + 6u);  // the presets and the six tuned ones
   EXPECT_EQ(platform.active_library_version(), last.result().library_version());
+  // Each tuned behaviour holds its run's four windows, stored once; the library says so too.
+  std::uint64_t tuned_windows = 0;
+  for (const v1::Behaviour& b : Behaviours()) {
+    if (b.origin() == v1::BEHAVIOUR_ORIGIN_TUNED) {
+      EXPECT_EQ(b.window_count(), 4u) << b.name();
+      tuned_windows += b.window_count();
+    }
+    EXPECT_NE(b.origin(), v1::BEHAVIOUR_ORIGIN_TELEMETRY) << b.name();
+  }
+  EXPECT_EQ(tuned_windows, static_cast<std::uint64_t>(gateway.accepted_windows()));
+  EXPECT_EQ(platform.window_count(), 6u + tuned_windows);
+  v1::GetLibraryVersionRequest version_request;
+  version_request.set_platform(std::string(kSphero));
+  v1::LibraryVersion active;
+  ASSERT_TRUE(library_->GetLibraryVersion(Context().get(), version_request, &active).ok());
+  EXPECT_EQ(active.window_count(), 6u + tuned_windows);
+  EXPECT_EQ(active.balance(), "class_balanced");
+  EXPECT_GT(active.metrics().robot_rows(), 0u);
 }
 
 TEST_F(GrowthTest, ShutdownCancelsTheJobAndEndsEveryStream) {

@@ -19,9 +19,6 @@ constexpr std::array<std::pair<std::string_view, v1::Job::State>, 5> kStates = {
     {"cancelled", v1::Job::CANCELLED},
 }};
 
-constexpr std::uint32_t kDefaultMaxSteps = 50;
-constexpr std::uint32_t kDefaultTuneBudget = 10;
-constexpr double kDefaultRunSeconds = 60.0;
 
 }  // namespace
 
@@ -66,22 +63,16 @@ Result<std::string> JobStateFromProto(int state, std::string_view field) {
 }
 
 Result<GrowthRequest> GrowthRequestFromProto(const v1::GrowLibraryRequest& request) {
-  // The core grows from the platform's stored random behaviours (those with telemetry); it does not
-  // draw new ones, so a count of behaviours to draw cannot be honoured and is refused rather than
-  // silently ignored.
-  if (request.initial_random_behaviours() != 0) {
-    return Status::InvalidArgument(
-        "initial_random_behaviours: this server grows from the platform's stored random behaviours with "
-        "telemetry and draws none; leave it 0");
-  }
   Result<LibraryOptions> options =
       LibraryOptionsFromProto(request.mode(), request.view(), request.selection(), request.balance());
   if (!options.ok()) return options.status();
+  // Fields left 0 keep the core's defaults, which are the contract's.
   GrowthRequest growth;
   growth.options = *options;
-  growth.max_iterations = SaturatedInt(request.max_steps() != 0 ? request.max_steps() : kDefaultMaxSteps);
-  growth.tune_budget = SaturatedInt(request.tune_budget() != 0 ? request.tune_budget() : kDefaultTuneBudget);
-  growth.run_seconds = request.run_seconds() != 0.0 ? request.run_seconds() : kDefaultRunSeconds;
+  growth.initial_random_behaviours = SaturatedInt(request.initial_random_behaviours());
+  if (request.max_steps() != 0) growth.max_steps = SaturatedInt(request.max_steps());
+  if (request.tune_budget() != 0) growth.tune_budget = SaturatedInt(request.tune_budget());
+  if (request.run_seconds() != 0.0) growth.run_seconds = request.run_seconds();
   growth.seed = request.seed();
   return growth;
 }

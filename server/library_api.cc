@@ -38,16 +38,16 @@ grpc::Status LibraryApi::ListBehaviours(const v1::ListBehavioursRequest& request
     if (!name.ok()) return ToGrpcStatus(name.status());
     label = *name;
   }
-  Result<std::vector<BehaviourInfo>> behaviours = core_.platforms().ListBehaviours(request.platform());
+  Result<std::vector<BehaviourRecord>> behaviours = core_.platforms().ListBehaviours(request.platform());
   if (behaviours.ok() && label) {
-    std::erase_if(*behaviours, [&](const BehaviourInfo& b) { return b.behaviour.label != *label; });
+    std::erase_if(*behaviours, [&](const BehaviourRecord& b) { return b.label != *label; });
   }
-  return Answer(behaviours, response, [&](const std::vector<BehaviourInfo>& all, v1::ListBehavioursResponse* out) {
-    Result<std::span<const BehaviourInfo>> page =
+  return Answer(behaviours, response, [&](const std::vector<BehaviourRecord>& all, v1::ListBehavioursResponse* out) {
+    Result<std::span<const BehaviourRecord>> page =
         Page(all, request.page_size(), request.page_token(),
-             [](const BehaviourInfo& b) { return std::to_string(b.behaviour.id); }, out->mutable_next_page_token());
+             [](const BehaviourRecord& b) { return std::to_string(b.id); }, out->mutable_next_page_token());
     if (!page.ok()) return page.status();
-    for (const BehaviourInfo& behaviour : *page) ToProto(behaviour, out->add_behaviours());
+    for (const BehaviourRecord& behaviour : *page) ToProto(behaviour, out->add_behaviours());
     return Status::Ok();
   });
 }

@@ -55,6 +55,7 @@ void ToProto(const PlatformInfo& platform, v1::Platform* out) {
   if (platform.active_version) out->set_active_library_version(*platform.active_version);
   ToProto(platform.behaviours, out->mutable_behaviours());
   SetTimestamp(platform.created_at_ms, out->mutable_created_at());
+  out->set_window_count(static_cast<std::uint64_t>(platform.window_count));
 }
 
 Result<LibraryOptions> LibraryOptionsFromProto(std::string_view mode, std::string_view view,
@@ -82,22 +83,23 @@ void ToProto(const LibraryVersionInfo& version, v1::LibraryVersion* out) {
   out->set_view(r.view);
   out->set_selection(r.selection);
   out->set_source_statistics_id(r.source_statistics_id);
+  out->set_balance(r.balance);
+  out->set_source_structured_share(r.source_structured_share);
   out->mutable_counts()->set_random(static_cast<std::uint64_t>(r.random_count));
   out->mutable_counts()->set_collective(static_cast<std::uint64_t>(r.collective_count));
+  out->set_window_count(static_cast<std::uint64_t>(r.window_count));
+  v1::LibraryBuildMetrics* metrics = out->mutable_metrics();
+  metrics->set_build_seconds(r.build_seconds);
+  metrics->set_robot_rows(static_cast<std::uint64_t>(r.robot_rows));
+  metrics->set_mean_parameter_kld(r.mean_parameter_kld);
+  metrics->set_mean_feature_kld(r.mean_feature_kld);
 }
 
 void ToProto(const LibraryVersionDetail& version, bool include_library_json, v1::LibraryVersion* out) {
   ToProto(version.info, out);
   const TransferLibrary& library = *version.library;
-  out->set_balance(std::string(BalanceName(library.options.balance)));
-  out->set_source_structured_share(library.source_structured_share);
   ToProto(library.config_r2b, library.features_r2b, out->mutable_robot_to_boid());
   ToProto(library.config_b2r, library.features_b2r, out->mutable_boid_to_robot());
-  v1::LibraryBuildMetrics* metrics = out->mutable_metrics();
-  metrics->set_build_seconds(library.metrics.build_seconds);
-  metrics->set_robot_rows(static_cast<std::uint64_t>(library.metrics.robot_rows));
-  metrics->set_mean_parameter_kld(library.metrics.mean_config_kld);
-  metrics->set_mean_feature_kld(library.metrics.mean_feature_kld);
   if (include_library_json) out->set_library_json(version.info.record.library_json);
 }
 

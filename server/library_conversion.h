@@ -18,11 +18,11 @@ void ToProto(const PlatformInfo& platform, v1::Platform* out);
 Result<LibraryOptions> LibraryOptionsFromProto(std::string_view mode, std::string_view view,
                                                std::string_view selection, std::string_view balance);
 
-// What the stored record says about a version: everything but the mappings, the build metrics and
-// the class mix of the source, which live in the library document itself.
+// What the stored record says about a version: everything but the mappings, which live in the
+// library document itself.
 void ToProto(const LibraryVersionInfo& version, v1::LibraryVersion* out);
-// The same completed from the parsed library: mappings in both directions, metrics, class mix; and
-// the document itself when `include_library_json`.
+// The same completed from the parsed library: mappings in both directions, and the document itself
+// when `include_library_json`.
 void ToProto(const LibraryVersionDetail& version, bool include_library_json, v1::LibraryVersion* out);
 
 void ToProto(const ActivationChange& change, v1::SetActiveVersionResponse* out);

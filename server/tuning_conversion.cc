@@ -5,17 +5,11 @@
 namespace comot::server {
 namespace {
 
-constexpr std::uint32_t kDefaultBudget = 10;
 constexpr std::uint64_t kDefaultSeed = 1;
 
 }  // namespace
 
 Result<TuneRequest> TuneRequestFromProto(const v1::TuneRequest& request) {
-  // The core tunes with CoMoT only; the baselines the contract names are not served (yet), and a
-  // request for one must not be answered by another tuner.
-  if (!request.tuner().empty() && request.tuner() != "comot") {
-    return Status::InvalidArgument("tuner: '" + request.tuner() + "' is not available; this server tunes with comot");
-  }
   TuneRequest tune;
   tune.platform = request.platform();
   Result<SwarmParams> params = ParamsFromProto(request.current_params(), "current_params");
@@ -26,12 +20,15 @@ Result<TuneRequest> TuneRequestFromProto(const v1::TuneRequest& request) {
       OptionalVersionFromProto(request.has_library_version(), request.library_version(), request.platform());
   if (!version.ok()) return version.status();
   tune.library_version = *version;
-  tune.budget = SaturatedInt(request.has_budget() ? request.budget() : kDefaultBudget);
+  tune.budget = request.has_budget() ? SaturatedInt(request.budget()) : kDefaultTuneBudget;
   tune.seed = request.has_seed() ? request.seed() : kDefaultSeed;
+  // Empty is the contract's default, which the core's request already holds; the core checks the name.
+  if (!request.tuner().empty()) tune.tuner = request.tuner();
   return tune;
 }
 
 void ToProto(const TuneOutcome& outcome, v1::TuneResponse* out) {
+  out->set_tuner(outcome.tuner);
   ToProto(outcome.robot_params, out->mutable_robot_params());
   ToProto(outcome.boid_params, out->mutable_boid_params());
   ToProto(outcome.boid_start_params, out->mutable_boid_start_params());

@@ -8,8 +8,8 @@
 
 namespace comot::server {
 
-// Absent budget and seed take the contract's defaults (10 steps, a fixed seed); the tuner must be
-// CoMoT.
+// Absent budget, seed and tuner take the contract's defaults (kDefaultTuneBudget steps, a fixed seed,
+// CoMoT); their ranges and the tuner's name are the core's to check.
 Result<TuneRequest> TuneRequestFromProto(const v1::TuneRequest& request);
 void ToProto(const TuneOutcome& outcome, v1::TuneResponse* out);
 

@@ -128,18 +128,18 @@ void ToProto(const BehaviourCounts& counts, v1::BehaviourCounts* out) {
   out->set_unlabelled(static_cast<std::uint64_t>(counts.unlabelled));
 }
 
-void ToProto(const BehaviourInfo& behaviour, v1::Behaviour* out) {
-  const BehaviourRecord& b = behaviour.behaviour;
+void ToProto(const BehaviourRecord& b, v1::Behaviour* out) {
   out->set_id(b.id);
   out->set_platform(b.platform);
   out->set_name(b.name);
   out->set_origin(b.origin == "preset"      ? v1::BEHAVIOUR_ORIGIN_PRESET
+                  : b.origin == "sampled"   ? v1::BEHAVIOUR_ORIGIN_SAMPLED
                   : b.origin == "tuned"     ? v1::BEHAVIOUR_ORIGIN_TUNED
                   : b.origin == "telemetry" ? v1::BEHAVIOUR_ORIGIN_TELEMETRY
                                             : v1::BEHAVIOUR_ORIGIN_UNSPECIFIED);
   out->set_label(LabelToProto(b.label));
   ToProto(b.params, out->mutable_params());
-  out->set_window_count(static_cast<std::uint64_t>(behaviour.window_count));
+  out->set_window_count(static_cast<std::uint64_t>(b.window_count));
   SetTimestamp(b.created_at_ms, out->mutable_created_at());
 }
 

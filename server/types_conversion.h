@@ -42,7 +42,7 @@ Result<std::string> LabelFromProto(int label, std::string_view field);
 v1::Label LabelToProto(std::string_view name);
 
 void ToProto(const BehaviourCounts& counts, v1::BehaviourCounts* out);
-void ToProto(const BehaviourInfo& behaviour, v1::Behaviour* out);
+void ToProto(const BehaviourRecord& behaviour, v1::Behaviour* out);
 
 // An unsigned count of the wire as the core's int. Counts no int holds are as far out of range as
 // any the core refuses, so saturating keeps the core's message ("… exceeds …") instead of wrapping

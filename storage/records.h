@@ -18,7 +18,8 @@
 
 namespace comot {
 
-inline constexpr std::array<std::string_view, 3> kBehaviourOrigins = {"preset", "tuned", "telemetry"};
+// "sampled": drawn uniformly within the platform's bounds by a growth job, to start it from.
+inline constexpr std::array<std::string_view, 4> kBehaviourOrigins = {"preset", "sampled", "tuned", "telemetry"};
 inline constexpr std::array<std::string_view, 3> kBehaviourLabels = {"random", "collective", "unlabelled"};
 inline constexpr std::array<std::string_view, 2> kWindowLabels = {"random", "collective"};
 inline constexpr std::array<std::string_view, 3> kLibraryOrigins = {"rebuild", "grow", "import"};
@@ -26,12 +27,21 @@ inline constexpr std::array<std::string_view, 2> kJobKinds = {"grow", "rebuild"}
 inline constexpr std::array<std::string_view, 5> kJobStates = {"queued", "running", "succeeded", "failed",
                                                               "cancelled"};
 
+// A platform's behaviours by label.
+struct BehaviourCounts {
+  int random = 0;
+  int collective = 0;
+  int unlabelled = 0;
+};
+
 // Times are unix milliseconds throughout.
 struct PlatformRecord {
   std::string name;  // [a-z0-9_-]{1,64}
   std::string description_json;
   std::string presets_json;
   std::int64_t created_at_ms = 0;  // set by the store
+  BehaviourCounts behaviours{};    // set by the store
+  std::int64_t window_count = 0;   // set by the store: telemetry windows stored for the platform
 };
 
 struct BehaviourRecord {
@@ -42,6 +52,7 @@ struct BehaviourRecord {
   std::string label;   // kBehaviourLabels
   SwarmParams params;  // all 11 finite, in the platform's units
   std::int64_t created_at_ms = 0;  // set by the store
+  std::int64_t window_count = 0;   // set by the store: telemetry windows filed under the behaviour
 };
 
 // One window of robot telemetry as a gateway sent it. `frames_blob` is EncodeFrames' layout
@@ -77,8 +88,15 @@ struct LibraryVersionRecord {
   std::string view;                // feature view ("recognition", …)
   std::string selection;           // similar-feature selection ("same_name", …)
   std::string source_statistics_id;
+  std::string balance;             // class mix of the boid statistics ("class_balanced", …)
+  double source_structured_share = 0.5;  // [0, 1]
   int random_count = 0;
   int collective_count = 0;
+  std::int64_t window_count = 0;  // telemetry windows it was built from (0: built elsewhere)
+  double build_seconds = 0.0;
+  std::int64_t robot_rows = 0;
+  double mean_parameter_kld = 0.0;
+  double mean_feature_kld = 0.0;
   std::string origin;                 // kLibraryOrigins
   std::optional<std::string> job_id;  // the job that built it, if any
   std::string note;

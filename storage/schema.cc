@@ -131,11 +131,117 @@ CREATE TABLE artefacts (
 ) STRICT;
 )sql";
 
-constexpr std::array<Migration, 1> kMigrations = {{
+// Version 2. Library versions gain the summary a listing shows without parsing each library (class
+// mix of the source, build metrics, the windows it was built from); existing rows take theirs from
+// their own documents — the one update the immutability trigger is lifted for — and 0 windows, which
+// the first release did not record.
+// Window counts per platform and behaviour, kept by triggers, so listing platforms and
+// behaviours reads a counter instead of counting a table that grows with every window (GET
+// /v1/platforms fell from 2 100 to 6 requests/s at 1.7 M windows). Counting by trigger keeps the
+// counters exact whoever inserts or deletes, and windows become immutable so no update can move a
+// window between counters. Behaviours gain the origin "sampled" (drawn uniformly within the bounds by
+// a growth job); SQLite cannot alter a CHECK, so the table is rebuilt (foreign keys off, see
+// Migration::rebuilds_tables) with the same ids.
+constexpr std::string_view kWindowCountsAndSampledBehaviours = R"sql(
+CREATE TABLE behaviours_v2 (
+  id INTEGER PRIMARY KEY,
+  platform TEXT NOT NULL REFERENCES platforms(name),
+  name TEXT NOT NULL CONSTRAINT "behaviour name must not be empty" CHECK (length(name) > 0),
+  origin TEXT NOT NULL
+    CONSTRAINT "origin must be preset, sampled, tuned or telemetry"
+    CHECK (origin IN ('preset', 'sampled', 'tuned', 'telemetry')),
+  label TEXT NOT NULL
+    CONSTRAINT "label must be random, collective or unlabelled"
+    CHECK (label IN ('random', 'collective', 'unlabelled')),
+  ws REAL NOT NULL, wa REAL NOT NULL, wc REAL NOT NULL,
+  vmax REAL NOT NULL, vmin REAL NOT NULL,
+  rs REAL NOT NULL, rc REAL NOT NULL, ra REAL NOT NULL,
+  ps REAL NOT NULL, pc REAL NOT NULL, pa REAL NOT NULL,
+  created_at INTEGER NOT NULL,
+  window_count INTEGER NOT NULL DEFAULT 0
+    CONSTRAINT "behaviour window_count must not be negative" CHECK (window_count >= 0),
+  UNIQUE (platform, name)
+) STRICT;
+INSERT INTO behaviours_v2 (id, platform, name, origin, label, ws, wa, wc, vmax, vmin, rs, rc, ra, ps, pc, pa,
+                           created_at, window_count)
+  SELECT b.id, b.platform, b.name, b.origin, b.label, b.ws, b.wa, b.wc, b.vmax, b.vmin, b.rs, b.rc, b.ra, b.ps,
+         b.pc, b.pa, b.created_at, (SELECT COUNT(*) FROM telemetry_windows w WHERE w.behaviour_id = b.id)
+  FROM behaviours b;
+DROP TABLE behaviours;
+ALTER TABLE behaviours_v2 RENAME TO behaviours;
+CREATE INDEX behaviours_by_label ON behaviours (platform, label);
+
+ALTER TABLE platforms ADD COLUMN window_count INTEGER NOT NULL DEFAULT 0
+  CONSTRAINT "platform window_count must not be negative" CHECK (window_count >= 0);
+UPDATE platforms SET window_count = (SELECT COUNT(*) FROM telemetry_windows w WHERE w.platform = platforms.name);
+
+CREATE TRIGGER telemetry_windows_are_counted_on_insert AFTER INSERT ON telemetry_windows
+BEGIN
+  UPDATE platforms SET window_count = window_count + 1 WHERE name = NEW.platform;
+  UPDATE behaviours SET window_count = window_count + 1 WHERE id = NEW.behaviour_id;
+END;
+CREATE TRIGGER telemetry_windows_are_counted_on_delete AFTER DELETE ON telemetry_windows
+BEGIN
+  UPDATE platforms SET window_count = window_count - 1 WHERE name = OLD.platform;
+  UPDATE behaviours SET window_count = window_count - 1 WHERE id = OLD.behaviour_id;
+END;
+CREATE TRIGGER telemetry_windows_are_immutable BEFORE UPDATE ON telemetry_windows
+BEGIN SELECT RAISE(ABORT, 'telemetry windows are immutable: store a new window instead'); END;
+
+ALTER TABLE library_versions ADD COLUMN balance TEXT NOT NULL DEFAULT 'class_balanced';
+ALTER TABLE library_versions ADD COLUMN source_structured_share REAL NOT NULL DEFAULT 0.5
+  CONSTRAINT "source_structured_share must be within [0, 1]" CHECK (source_structured_share BETWEEN 0 AND 1);
+ALTER TABLE library_versions ADD COLUMN window_count INTEGER NOT NULL DEFAULT 0
+  CONSTRAINT "library window_count must not be negative" CHECK (window_count >= 0);
+ALTER TABLE library_versions ADD COLUMN build_seconds REAL NOT NULL DEFAULT 0;
+ALTER TABLE library_versions ADD COLUMN robot_rows INTEGER NOT NULL DEFAULT 0
+  CONSTRAINT "robot_rows must not be negative" CHECK (robot_rows >= 0);
+ALTER TABLE library_versions ADD COLUMN mean_parameter_kld REAL NOT NULL DEFAULT 0;
+ALTER TABLE library_versions ADD COLUMN mean_feature_kld REAL NOT NULL DEFAULT 0;
+DROP TRIGGER library_versions_are_immutable_on_update;
+UPDATE library_versions SET
+  balance = coalesce(json_extract(library_json, '$.balance'), 'class_balanced'),
+  source_structured_share = coalesce(json_extract(library_json, '$.source_structured_share'), 0.5),
+  build_seconds = coalesce(json_extract(library_json, '$.metrics.build_seconds'), 0),
+  robot_rows = coalesce(json_extract(library_json, '$.metrics.robot_rows'), 0),
+  mean_parameter_kld = coalesce(json_extract(library_json, '$.metrics.mean_config_kld'), 0),
+  mean_feature_kld = coalesce(json_extract(library_json, '$.metrics.mean_feature_kld'), 0);
+CREATE TRIGGER library_versions_are_immutable_on_update BEFORE UPDATE ON library_versions
+BEGIN SELECT RAISE(ABORT, 'library versions are immutable: add a new version instead'); END;
+)sql";
+
+constexpr std::array<Migration, 2> kMigrations = {{
     {"platforms, behaviours, telemetry windows, jobs, library versions, active versions, growth history, "
      "artefacts",
-     kInitialSchema},
+     kInitialSchema, false},
+    {"window counts per platform and behaviour; sampled behaviours; immutable windows; library version summaries",
+     kWindowCountsAndSampledBehaviours, true},
 }};
+
+// Runs one migration and its version bump as one transaction. A migration that rebuilds a table
+// needs foreign keys off while the old table is dropped (SQLite's documented procedure: the pragma is
+// a no-op inside a transaction, so it is switched around it) and proves before committing that every
+// reference still resolves.
+Status ApplyMigration(Database& database, const Migration& migration, std::int64_t version) {
+  if (migration.rebuilds_tables) {
+    if (Status s = database.Exec("PRAGMA foreign_keys = OFF"); !s.ok()) return s;
+  }
+  Status applied = InTransaction(database, [&] {
+    if (Status s = database.Exec(migration.sql); !s.ok()) return s;
+    if (migration.rebuilds_tables) {
+      Result<std::int64_t> dangling = database.QueryInt("SELECT COUNT(*) FROM pragma_foreign_key_check");
+      if (!dangling.ok()) return dangling.status();
+      if (*dangling != 0) {
+        return Status::Internal(std::to_string(*dangling) + " rows would reference missing rows after the rebuild");
+      }
+    }
+    return database.Exec("PRAGMA user_version = " + std::to_string(version));
+  });
+  if (migration.rebuilds_tables) {
+    if (Status s = database.Exec("PRAGMA foreign_keys = ON"); !s.ok() && applied.ok()) return s;
+  }
+  return applied;
+}
 
 }  // namespace
 
@@ -156,11 +262,7 @@ Status ApplyMigrations(Database& database, std::span<const Migration> migrations
   }
   for (std::int64_t next = *version + 1; next <= known; ++next) {
     const Migration& migration = migrations[static_cast<std::size_t>(next - 1)];
-    Status applied = InTransaction(database, [&] {
-      if (Status s = database.Exec(migration.sql); !s.ok()) return s;
-      return database.Exec("PRAGMA user_version = " + std::to_string(next));
-    });
-    if (!applied.ok()) {
+    if (Status applied = ApplyMigration(database, migration, next); !applied.ok()) {
       return Status::Internal("schema migration " + std::to_string(next) + " (" +
                               std::string(migration.description) + ") failed: " + applied.message());
     }

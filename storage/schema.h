@@ -18,6 +18,9 @@ namespace comot {
 struct Migration {
   std::string_view description;
   std::string_view sql;
+  // The step drops and recreates a table that others reference, so it runs with foreign keys off
+  // and checks them before it commits.
+  bool rebuilds_tables = false;
 };
 
 // comot's migrations, oldest first; the schema version of a fully migrated file is their count.

@@ -134,6 +134,82 @@ TEST(Schema, AFailingMigrationStepLeavesTheFileAtThePreviousVersion) {
   EXPECT_EQ(*version, 2);
 }
 
+// A file written by the first release (schema version 1) opens with its data intact: behaviour ids
+// and the windows that reference them survive the behaviours table's rebuild, the new counters start
+// at the real counts, and foreign keys are enforced again afterwards.
+TEST(Schema, AVersionOneFileWithDataMigratesKeepingEveryRow) {
+  TestTempDir dir;
+  const std::filesystem::path path = dir.path() / "comot.db";
+  {
+    Result<Database> database = Database::Open(path);
+    ASSERT_TRUE(database.ok());
+    ASSERT_TRUE(ApplyMigrations(*database, SchemaMigrations().first(1)).ok());
+    ASSERT_TRUE(database
+                    ->Exec(R"sql(
+      INSERT INTO platforms VALUES ('pioneer3dx', '{}', '{}', 1), ('spherobolt', '{}', '{}', 1);
+      INSERT INTO behaviours VALUES
+        (7, 'pioneer3dx', 'PR1', 'preset', 'random', 0,0,0,0,0,0,0,0,0,0,0, 1),
+        (9, 'pioneer3dx', 'PC1', 'tuned', 'collective', 0,0,0,0,0,0,0,0,0,0,0, 1);
+      INSERT INTO telemetry_windows (platform, behaviour_id, gateway_id, sequence, robots, frames, tick_seconds,
+                                     label, frames_blob, received_at) VALUES
+        ('pioneer3dx', 7, 'gw', 1, 1, 1, 0.1, NULL, zeroblob(16), 1),
+        ('pioneer3dx', 7, 'gw', 2, 1, 1, 0.1, NULL, zeroblob(16), 1),
+        ('pioneer3dx', 9, 'gw', 3, 1, 1, 0.1, NULL, zeroblob(16), 1),
+        ('pioneer3dx', NULL, 'gw', 4, 1, 1, 0.1, NULL, zeroblob(16), 1);
+      INSERT INTO library_versions VALUES ('pioneer3dx', 1, 1,
+        '{"balance": "robot_share", "source_structured_share": 0.3,
+          "metrics": {"build_seconds": 0.2, "robot_rows": 960, "mean_config_kld": 1.5, "mean_feature_kld": 2.5}}',
+        'robust', 'recognition', 'same_name', 'stats', 1, 1, 'rebuild', NULL, '');
+    )sql")
+                    .ok());
+  }
+  Result<std::unique_ptr<Store>> store = Store::Open(path);
+  ASSERT_TRUE(store.ok()) << store.status().message();
+  EXPECT_EQ(UserVersion(path), static_cast<std::int64_t>(SchemaMigrations().size()));
+  Result<PlatformRecord> pioneer = (*store)->GetPlatform("pioneer3dx");
+  ASSERT_TRUE(pioneer.ok());
+  EXPECT_EQ(pioneer->window_count, 4);
+  EXPECT_EQ(pioneer->behaviours.random, 1);
+  EXPECT_EQ(pioneer->behaviours.collective, 1);
+  EXPECT_EQ((*store)->GetPlatform("spherobolt")->window_count, 0);
+  EXPECT_EQ((*store)->GetBehaviour(7)->window_count, 2);
+  EXPECT_EQ((*store)->GetBehaviour(9)->window_count, 1);
+  Result<LibraryVersionRecord> library = (*store)->GetLibraryVersion("pioneer3dx", 1);
+  ASSERT_TRUE(library.ok()) << library.status().message();
+  EXPECT_EQ(library->balance, "robot_share");
+  EXPECT_EQ(library->source_structured_share, 0.3);
+  EXPECT_EQ(library->build_seconds, 0.2);
+  EXPECT_EQ(library->robot_rows, 960);
+  EXPECT_EQ(library->mean_parameter_kld, 1.5);
+  EXPECT_EQ(library->mean_feature_kld, 2.5);
+  EXPECT_EQ(library->window_count, 0);  // not recorded by version 1
+  Result<std::vector<TelemetryWindow>> windows = (*store)->ListWindows("pioneer3dx", 7);
+  ASSERT_TRUE(windows.ok());
+  EXPECT_EQ(windows->size(), 2u);
+
+  // The new origin is accepted, the counters move with new windows, references are enforced.
+  Result<BehaviourRecord> sampled =
+      (*store)->AddBehaviour({0, "pioneer3dx", "S1", "sampled", "random", SwarmParams{}, 0});
+  ASSERT_TRUE(sampled.ok()) << sampled.status().message();
+  EXPECT_GT(sampled->id, 9);
+  EXPECT_TRUE((*store)->Settings()->foreign_keys);  // switched back on after the rebuild
+  Result<Database> raw = Database::Open(path);
+  ASSERT_TRUE(raw.ok());
+  ASSERT_TRUE(raw->Exec("PRAGMA foreign_keys = ON").ok());
+  EXPECT_FALSE(raw->Exec("INSERT INTO telemetry_windows (platform, behaviour_id, gateway_id, sequence, robots, "
+                         "frames, tick_seconds, label, frames_blob, received_at) VALUES "
+                         "('pioneer3dx', 12345, 'gw', 5, 1, 1, 0.1, NULL, zeroblob(16), 1)")
+                   .ok());
+  ASSERT_TRUE(raw->Exec("INSERT INTO telemetry_windows (platform, behaviour_id, gateway_id, sequence, robots, "
+                        "frames, tick_seconds, label, frames_blob, received_at) VALUES "
+                        "('pioneer3dx', 9, 'gw', 5, 1, 1, 0.1, NULL, zeroblob(16), 1)")
+                  .ok());
+  EXPECT_EQ((*store)->GetBehaviour(9)->window_count, 2);
+  EXPECT_EQ((*store)->GetPlatform("pioneer3dx")->window_count, 5);
+  // The immutability the migration lifted for its backfill is back.
+  EXPECT_THAT(raw->Exec("UPDATE library_versions SET note = 'x'").message(), HasSubstr("immutable"));
+}
+
 TEST(Schema, AnUnopenablePathIsReportedWithThePath) {
   TestTempDir dir;
   const std::filesystem::path blocker = dir.path() / "file";

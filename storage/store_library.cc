@@ -1,5 +1,7 @@
 // Immutable library versions, the active-version pointer (rollback), and growth history.
+#include <cmath>
 #include <string>
+#include <utility>
 
 #include "storage/store.h"
 #include "storage/transaction.h"
@@ -10,7 +12,8 @@ namespace {
 
 constexpr std::string_view kVersionColumns =
     "platform, version, created_at, library_json, transfer_mode, feature_view, selection, source_statistics_id, "
-    "random_count, collective_count, origin, job_id, note";
+    "random_count, collective_count, origin, job_id, note, balance, source_structured_share, window_count, "
+    "build_seconds, robot_rows, mean_parameter_kld, mean_feature_kld";
 constexpr std::string_view kGrowthColumns =
     "id, platform, iteration, library_version, random_count, collective_count, metrics_json, created_at";
 
@@ -29,6 +32,13 @@ LibraryVersionRecord ReadVersion(const Statement& row) {
   version.origin = row.ColumnText(10);
   version.job_id = row.ColumnOptionalText(11);
   version.note = row.ColumnText(12);
+  version.balance = row.ColumnText(13);
+  version.source_structured_share = row.ColumnDouble(14);
+  version.window_count = row.ColumnInt64(15);
+  version.build_seconds = row.ColumnDouble(16);
+  version.robot_rows = row.ColumnInt64(17);
+  version.mean_parameter_kld = row.ColumnDouble(18);
+  version.mean_feature_kld = row.ColumnDouble(19);
   return version;
 }
 
@@ -47,6 +57,17 @@ Status ValidateVersionFields(const LibraryVersionRecord& version) {
   if (Status s = ValidateName("mode", version.mode); !s.ok()) return s;
   if (Status s = ValidateName("view", version.view); !s.ok()) return s;
   if (Status s = ValidateName("selection", version.selection); !s.ok()) return s;
+  if (Status s = ValidateName("balance", version.balance); !s.ok()) return s;
+  if (!(version.source_structured_share >= 0.0 && version.source_structured_share <= 1.0)) {
+    return Status::InvalidArgument("source_structured_share must be within [0, 1]");
+  }
+  if (version.window_count < 0) return Status::InvalidArgument("window_count must not be negative");
+  if (version.robot_rows < 0) return Status::InvalidArgument("robot_rows must not be negative");
+  for (const auto& [field, value] : {std::pair{"build_seconds", version.build_seconds},
+                                     std::pair{"mean_parameter_kld", version.mean_parameter_kld},
+                                     std::pair{"mean_feature_kld", version.mean_feature_kld}}) {
+    if (!std::isfinite(value)) return Status::InvalidArgument(std::string(field) + " must be finite");
+  }
   if (Status s = ValidateName("source_statistics_id", version.source_statistics_id); !s.ok()) return s;
   if (Status s = ValidateOneOf("origin", version.origin, kLibraryOrigins); !s.ok()) return s;
   if (version.job_id) {
@@ -86,11 +107,13 @@ Result<int> Store::InsertLibraryVersionLocked(LibraryVersionRecord version) {
 
   Result<Statement> insert = database_.Prepare(
       "INSERT INTO library_versions (" + std::string(kVersionColumns) +
-      ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   if (!insert.ok()) return insert.status();
   insert->BindAll(version.platform, version.version, version.created_at_ms, version.library_json, version.mode,
                   version.view, version.selection, version.source_statistics_id, version.random_count,
-                  version.collective_count, version.origin, version.job_id, version.note);
+                  version.collective_count, version.origin, version.job_id, version.note, version.balance,
+                  version.source_structured_share, version.window_count, version.build_seconds, version.robot_rows,
+                  version.mean_parameter_kld, version.mean_feature_kld);
   if (Status s = insert->Run(); !s.ok()) return s;
   return version.version;
 }

@@ -1,5 +1,7 @@
 // Library versions (immutability, numbering), the active pointer (rollback, transactional
 // add-and-activate) and append-only growth history.
+#include <cmath>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -18,13 +20,6 @@ class LibraryTest : public StoreTest {
     StoreTest::SetUp();
     CreatePlatform("pioneer3dx");
     CreatePlatform("spherobolt");
-  }
-
-  // A second, plain connection to the same file, as any other tool would open it.
-  Database RawConnection() {
-    Result<Database> database = Database::Open(db_path());
-    EXPECT_TRUE(database.ok()) << database.status().message();
-    return std::move(*database);
   }
 
   std::vector<int> VersionNumbers(const std::string& platform) {
@@ -62,6 +57,13 @@ TEST_F(LibraryTest, VersionsAreNumberedPerPlatform) {
   EXPECT_EQ(second->source_statistics_id, "boids-balanced-1");
   EXPECT_EQ(second->random_count, 6);
   EXPECT_EQ(second->collective_count, 2);
+  EXPECT_EQ(second->balance, "robot_share");
+  EXPECT_EQ(second->source_structured_share, 0.25);
+  EXPECT_EQ(second->window_count, 17);
+  EXPECT_EQ(second->build_seconds, 0.125);
+  EXPECT_EQ(second->robot_rows, 4320);
+  EXPECT_EQ(second->mean_parameter_kld, 0.5);
+  EXPECT_EQ(second->mean_feature_kld, 0.75);
   EXPECT_EQ(second->origin, "rebuild");
   EXPECT_FALSE(second->job_id.has_value());
   EXPECT_EQ(second->created_at_ms, 1'700'000'000'020);
@@ -77,6 +79,15 @@ TEST_F(LibraryTest, InvalidVersionsAreRejectedNamingTheField) {
   bad.origin = "copied";
   EXPECT_THAT(store().AddLibraryVersion(bad).status().message(),
               HasSubstr("origin 'copied' must be one of rebuild, grow, import"));
+  bad = TestVersion("pioneer3dx");
+  bad.source_structured_share = 1.5;
+  EXPECT_THAT(store().AddLibraryVersion(bad).status().message(), HasSubstr("source_structured_share"));
+  bad = TestVersion("pioneer3dx");
+  bad.mean_feature_kld = std::nan("");
+  EXPECT_THAT(store().AddLibraryVersion(bad).status().message(), HasSubstr("mean_feature_kld must be finite"));
+  bad = TestVersion("pioneer3dx");
+  bad.window_count = -1;
+  EXPECT_THAT(store().AddLibraryVersion(bad).status().message(), HasSubstr("window_count must not be negative"));
   bad = TestVersion("pioneer3dx");
   bad.library_json = "{\"r2b\": ";
   Result<int> not_json = store().AddLibraryVersion(bad);

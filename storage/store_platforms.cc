@@ -9,16 +9,26 @@
 namespace comot {
 namespace {
 
-constexpr std::string_view kPlatformColumns = "name, description_json, presets_json, created_at";
+// The label counts come from the (platform, label) index; the window count is a column the
+// telemetry triggers keep (storage/schema.cc, version 2), so neither grows with the telemetry.
+constexpr std::string_view kPlatformColumns =
+    "name, description_json, presets_json, created_at, window_count, "
+    "(SELECT COUNT(*) FROM behaviours b WHERE b.platform = platforms.name AND b.label = 'random'), "
+    "(SELECT COUNT(*) FROM behaviours b WHERE b.platform = platforms.name AND b.label = 'collective'), "
+    "(SELECT COUNT(*) FROM behaviours b WHERE b.platform = platforms.name AND b.label = 'unlabelled')";
 constexpr std::string_view kBehaviourColumns =
-    "id, platform, name, origin, label, ws, wa, wc, vmax, vmin, rs, rc, ra, ps, pc, pa, created_at";
+    "id, platform, name, origin, label, ws, wa, wc, vmax, vmin, rs, rc, ra, ps, pc, pa, created_at, window_count";
 // Where the 11 parameter columns (ws … pa, in SwarmParams order) start: as a 0-based column of
 // kBehaviourColumns, and as a 1-based parameter of the INSERT below.
 constexpr int kFirstParamColumn = 5;
 constexpr int kFirstParamParameter = 5;
 
 PlatformRecord ReadPlatform(const Statement& row) {
-  return {row.ColumnText(0), row.ColumnText(1), row.ColumnText(2), row.ColumnInt64(3)};
+  PlatformRecord platform{row.ColumnText(0), row.ColumnText(1), row.ColumnText(2), row.ColumnInt64(3)};
+  platform.window_count = row.ColumnInt64(4);
+  platform.behaviours = {static_cast<int>(row.ColumnInt64(5)), static_cast<int>(row.ColumnInt64(6)),
+                         static_cast<int>(row.ColumnInt64(7))};
+  return platform;
 }
 
 BehaviourRecord ReadBehaviour(const Statement& row) {
@@ -32,6 +42,7 @@ BehaviourRecord ReadBehaviour(const Statement& row) {
     behaviour.params.values[static_cast<std::size_t>(i)] = row.ColumnDouble(kFirstParamColumn + i);
   }
   behaviour.created_at_ms = row.ColumnInt64(kFirstParamColumn + kParamCount);
+  behaviour.window_count = row.ColumnInt64(kFirstParamColumn + kParamCount + 1);
   return behaviour;
 }
 
@@ -47,6 +58,8 @@ Result<std::string> LabelForIntent(const Preset& preset) {
 Result<PlatformRecord> Store::InsertPlatformLocked(PlatformRecord platform) {
   if (Status s = ValidatePlatformName(platform.name); !s.ok()) return s;
   platform.created_at_ms = Now();
+  platform.behaviours = {};
+  platform.window_count = 0;
   Result<Statement> insert = database_.Prepare(
       "INSERT INTO platforms (name, description_json, presets_json, created_at) VALUES (?, ?, ?, ?)");
   if (!insert.ok()) return insert.status();
@@ -98,6 +111,7 @@ Result<BehaviourRecord> Store::InsertBehaviourLocked(BehaviourRecord behaviour) 
   if (Status s = ValidateFiniteParams(behaviour.params); !s.ok()) return s;
   if (Status s = RequirePlatformLocked(behaviour.platform); !s.ok()) return s;
   behaviour.created_at_ms = Now();
+  behaviour.window_count = 0;
   Result<Statement> insert = database_.Prepare(
       "INSERT INTO behaviours (platform, name, origin, label, ws, wa, wc, vmax, vmin, rs, rc, ra, ps, pc, pa, "
       "created_at) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");

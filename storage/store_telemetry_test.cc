@@ -211,6 +211,77 @@ TEST_F(TelemetryTest, WindowsAreListedAndCountedPerPlatformAndBehaviour) {
   EXPECT_EQ(store().CountWindows("roomba").status().code(), Status::Code::kNotFound);
 }
 
+// The counters the platform and behaviour listings read are kept by triggers; they must equal a
+// real count after stores, retries, refused batches and deletions by another connection.
+TEST_F(TelemetryTest, StoredWindowCountsFollowEveryInsertRetryRefusalAndDeletion) {
+  Result<BehaviourRecord> pr1 = store().AddBehaviour({0, "pioneer3dx", "PR1", "preset", "random", TestParams(), 0});
+  Result<BehaviourRecord> pu1 =
+      store().AddBehaviour({0, "pioneer3dx", "PU1", "telemetry", "unlabelled", TestParams(0.2), 0});
+  ASSERT_TRUE(pr1.ok() && pu1.ok());
+  const auto expect_counts_match = [&](const char* when) {
+    Result<PlatformRecord> platform = store().GetPlatform("pioneer3dx");
+    ASSERT_TRUE(platform.ok());
+    EXPECT_EQ(platform->window_count, Count()) << when;
+    Result<std::vector<BehaviourRecord>> behaviours = store().ListBehaviours("pioneer3dx");
+    ASSERT_TRUE(behaviours.ok());
+    for (const BehaviourRecord& b : *behaviours) {
+      EXPECT_EQ(b.window_count, *store().CountWindows("pioneer3dx", b.id)) << when << ", " << b.name;
+    }
+  };
+  for (std::int64_t s = 0; s < 4; ++s) {
+    TelemetryWindow window = TestWindow("pioneer3dx", "gw-1", s);
+    window.behaviour_id = s % 2 == 0 ? pr1->id : pu1->id;
+    ASSERT_TRUE(store().InsertWindow(window).ok());
+  }
+  ASSERT_TRUE(store().InsertWindow(TestWindow("pioneer3dx", "gw-1", 4)).ok());  // no behaviour
+  EXPECT_EQ(store().GetPlatform("pioneer3dx")->window_count, 5);
+  EXPECT_EQ(store().GetBehaviour(pr1->id)->window_count, 2);
+  expect_counts_match("after inserts");
+
+  TelemetryWindow retry = TestWindow("pioneer3dx", "gw-1", 0);
+  retry.behaviour_id = pr1->id;
+  ASSERT_FALSE(store().InsertWindow(retry)->newly_stored);
+  TelemetryWindow unknown_behaviour = TestWindow("pioneer3dx", "gw-1", 6);
+  unknown_behaviour.behaviour_id = 999;
+  TelemetryWindow good = TestWindow("pioneer3dx", "gw-1", 5);
+  good.behaviour_id = pr1->id;
+  ASSERT_FALSE(store().InsertWindows({good, unknown_behaviour}).ok());  // the batch stores nothing
+  EXPECT_EQ(store().GetPlatform("pioneer3dx")->window_count, 5);
+  expect_counts_match("after a retry and a refused batch");
+
+  Database raw = RawConnection();
+  ASSERT_TRUE(raw.Exec("DELETE FROM telemetry_windows WHERE sequence IN (0, 4)").ok());
+  EXPECT_EQ(store().GetPlatform("pioneer3dx")->window_count, 3);
+  EXPECT_EQ(store().GetBehaviour(pr1->id)->window_count, 1);
+  expect_counts_match("after deletions");
+  EXPECT_EQ(store().GetPlatform("spherobolt")->window_count, 0);
+}
+
+TEST_F(TelemetryTest, PlatformsCountTheirBehavioursByLabel) {
+  ASSERT_TRUE(store().AddBehaviour({0, "pioneer3dx", "PR1", "preset", "random", TestParams(), 0}).ok());
+  ASSERT_TRUE(store().AddBehaviour({0, "pioneer3dx", "PR2", "sampled", "random", TestParams(0.2), 0}).ok());
+  ASSERT_TRUE(store().AddBehaviour({0, "pioneer3dx", "PC1", "tuned", "collective", TestParams(0.3), 0}).ok());
+  ASSERT_TRUE(store().AddBehaviour({0, "spherobolt", "SU1", "telemetry", "unlabelled", TestParams(), 0}).ok());
+  Result<std::vector<PlatformRecord>> platforms = store().ListPlatforms();
+  ASSERT_TRUE(platforms.ok());
+  ASSERT_EQ(platforms->size(), 2u);
+  EXPECT_EQ((*platforms)[0].behaviours.random, 2);
+  EXPECT_EQ((*platforms)[0].behaviours.collective, 1);
+  EXPECT_EQ((*platforms)[0].behaviours.unlabelled, 0);
+  EXPECT_EQ((*platforms)[1].behaviours.unlabelled, 1);
+  EXPECT_EQ((*platforms)[1].behaviours.random, 0);
+}
+
+TEST_F(TelemetryTest, StoredWindowsCannotBeRewrittenEvenThroughRawSql) {
+  ASSERT_TRUE(store().InsertWindow(TestWindow("pioneer3dx", "gw-1", 0)).ok());
+  Database raw = RawConnection();
+  const Status moved = raw.Exec("UPDATE telemetry_windows SET platform = 'spherobolt'");
+  EXPECT_EQ(moved.code(), Status::Code::kFailedPrecondition);
+  EXPECT_THAT(moved.message(), HasSubstr("telemetry windows are immutable"));
+  EXPECT_EQ(Count("pioneer3dx"), 1);
+  EXPECT_EQ(store().GetPlatform("spherobolt")->window_count, 0);
+}
+
 TEST_F(TelemetryTest, LastSequenceIsTheHighestStoredPerGateway) {
   EXPECT_FALSE(store().LastSequence("gw-1")->has_value());
   for (std::int64_t s : {5, 3, 9, 7}) ASSERT_TRUE(store().InsertWindow(TestWindow("pioneer3dx", "gw-1", s)).ok());

@@ -114,7 +114,7 @@ TEST_F(StoreTest, InvalidBehavioursAreRejectedNamingTheField) {
 
   BehaviourRecord bad = good;
   bad.origin = "guessed";
-  EXPECT_THAT(add(bad).message(), HasSubstr("origin 'guessed' must be one of preset, tuned, telemetry"));
+  EXPECT_THAT(add(bad).message(), HasSubstr("origin 'guessed' must be one of preset, sampled, tuned, telemetry"));
   bad = good;
   bad.label = "swarming";
   EXPECT_THAT(add(bad).message(), HasSubstr("label 'swarming' must be one of random, collective, unlabelled"));

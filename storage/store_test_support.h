@@ -52,6 +52,13 @@ class StoreTest : public ::testing::Test {
   }
 
   std::filesystem::path db_path() const { return dir_.path() / "var" / "comot.db"; }
+
+  // A second, plain connection to the same file, as any other tool would open it.
+  Database RawConnection() {
+    Result<Database> database = Database::Open(db_path());
+    EXPECT_TRUE(database.ok()) << database.status().message();
+    return std::move(*database);
+  }
   Store& store() { return *store_; }
 
   void CreatePlatform(const std::string& name) {
@@ -105,8 +112,15 @@ inline LibraryVersionRecord TestVersion(const std::string& platform, const std::
   version.view = "recognition";
   version.selection = "same_name";
   version.source_statistics_id = "boids-balanced-1";
+  version.balance = "robot_share";
+  version.source_structured_share = 0.25;
   version.random_count = 6;
   version.collective_count = 2;
+  version.window_count = 17;
+  version.build_seconds = 0.125;
+  version.robot_rows = 4320;
+  version.mean_parameter_kld = 0.5;
+  version.mean_feature_kld = 0.75;
   version.origin = "rebuild";
   version.note = note;
   return version;

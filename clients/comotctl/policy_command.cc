@@ -4,6 +4,9 @@
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <string>
+#include <vector>
+
 
 #include "clients/comotctl/cli_support.h"
 #include "clients/comotctl/commands.h"
@@ -250,16 +253,10 @@ void Tune(const TuneOptions& o, bool json) {
   const SwarmParams start = ResolveParams("boids", o.preset, o.params);
   Require(Validate(boids, start), "configuration");
   const KnowledgeBase kb = LoadKnowledgeBase(o.kb);
-  std::optional<ComotPolicy> policy;
-  std::unique_ptr<Tuner> tuner;
-  if (o.tuner == "comot") {
-    policy = LoadPolicy(o.policy, kb);
-    tuner = std::make_unique<ComotTuner>(*policy);
-  } else if (o.tuner == "random_search") {
-    tuner = std::make_unique<RandomSearchTuner>(o.seed);
-  } else {
-    tuner = std::make_unique<HillClimbTuner>(o.seed);
-  }
+  const TunerKind kind = Require(ParseTunerName(o.tuner), "--tuner");
+  // Only CoMoT needs the policy file.
+  const ComotPolicy policy = kind == TunerKind::kComot ? LoadPolicy(o.policy, kb) : ComotPolicy{};
+  const std::unique_ptr<Tuner> tuner = MakeTuner(kind, policy, o.seed);
   BoidSimulator sim({}, start, o.seed);
   BoidWindowEvaluator evaluate(sim, kb);
   const auto started = std::chrono::steady_clock::now();
@@ -337,7 +334,7 @@ void AddPolicyCommands(CLI::App& app, const GlobalOptions& global) {
   tune_cmd->add_option("--preset", tune->preset, "Boid preset to start from");
   tune_cmd->add_option("--params", tune->params, "Ws=..,Wa=..,... (over the preset, or all 11 without one)");
   tune_cmd->add_option("--tuner", tune->tuner, "comot, random_search or hill_climb")->capture_default_str()
-      ->check(CLI::IsMember({"comot", "random_search", "hill_climb"}));
+      ->check(CLI::IsMember(std::vector<std::string>(kTunerNames.begin(), kTunerNames.end())));
   tune_cmd->add_option("--budget", tune->budget, "Window evaluations")->capture_default_str()->check(CLI::Range(1, 100));
   tune_cmd->add_option("--windows", tune->evaluate_windows, "Windows of the evaluation episode after tuning")->capture_default_str()
       ->check(CLI::PositiveNumber);

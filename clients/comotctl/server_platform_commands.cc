@@ -26,11 +26,11 @@ std::string ActiveVersion(const v1::Platform& p) {
 }
 
 std::string PlatformTable(const v1::ListPlatformsResponse& response) {
-  Table table({"platform", "robots", "arena", "tick", "speed unit", "library", "behaviours", "created"});
+  Table table({"platform", "robots", "arena", "tick", "speed unit", "library", "behaviours", "windows", "created"});
   for (const v1::Platform& p : response.platforms()) {
     const v1::PlatformDescription& d = p.description();
     table.Add({d.name(), std::to_string(d.agent_count()), Arena(d), Tick(d), d.speed_unit(), ActiveVersion(p),
-               FormatCounts(p.behaviours()), FormatTimestamp(p.created_at())});
+               FormatCounts(p.behaviours()), std::to_string(p.window_count()), FormatTimestamp(p.created_at())});
   }
   return table.Render();
 }
@@ -39,7 +39,8 @@ std::string PlatformDetails(const v1::Platform& p) {
   const v1::PlatformDescription& d = p.description();
   std::string out = d.name() + ": " + std::to_string(d.agent_count()) + " robots, arena " + Arena(d) + ", tick " +
                     Tick(d) + ", speeds in " + d.speed_unit() + "\nactive library version " + ActiveVersion(p) +
-                    "; behaviours " + FormatCounts(p.behaviours()) + "; created " + FormatTimestamp(p.created_at()) +
+                    "; behaviours " + FormatCounts(p.behaviours()) + "; " + std::to_string(p.window_count()) +
+                    " telemetry windows; created " + FormatTimestamp(p.created_at()) +
                     "\n\n";
   // SwarmParamBounds lists its intervals in SwarmParams order, so field i bounds kParamNames[i].
   const v1::SwarmParamBounds& bounds = d.bounds();

@@ -51,12 +51,7 @@ bool Run(Stream& stream, const v1::RunJob& job, const std::string& gateway_id, u
     window.set_gateway_id(gateway_id);
     window.set_sequence(next_sequence++);
     window.set_platform(swarm.description().name);
-    // A run of a behaviour not stored yet has behaviour_id 0; its parameters then identify it.
-    if (job.behaviour_id() > 0) {
-      window.set_behaviour_id(job.behaviour_id());
-    } else {
-      *window.mutable_params() = job.params();
-    }
+    window.set_behaviour_id(job.behaviour_id());  // the server stored the run's behaviour before sending it
     for (size_t f = start; f < std::min(frames.size(), start + window_ticks); ++f) *window.add_frames() = ToProto(frames[f]);
     if (!stream.Write(message)) return false;
   }
@@ -94,7 +89,8 @@ int Serve(const std::string& address, const std::string& token_file, const std::
   }
   uint64_t next_sequence = message.registered().last_acknowledged_sequence() + 1;
   std::cout << "registered " << gateway_id << " for " << platform.name << std::endl;
-  // Cancellations need no answer here: runs are short and always end with a RunResult.
+  // Runs are short and run inside this loop, so a CancelRun is read only after its run has ended
+  // with a RunResult, which the server no longer waits for; it needs no answer.
   while (stream->Read(&message)) {
     if (message.has_ack() && message.ack().result() == v1::WindowAck::REJECTED) {
       std::cout << "window " << message.ack().sequence() << " rejected: " << message.ack().message() << std::endl;

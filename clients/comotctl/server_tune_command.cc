@@ -1,5 +1,5 @@
-// `comotctl server tune`: TuningService.Tune — CoMoT through the platform's transfer library on the
-// server, no robots in the loop. (The offline `comotctl tune` tunes boids locally.)
+// `comotctl server tune`: TuningService.Tune — CoMoT, or a baseline, through the platform's transfer
+// library on the server, no robots in the loop. (The offline `comotctl tune` tunes boids locally.)
 #include <memory>
 
 #include "clients/comotctl/server_commands.h"
@@ -17,7 +17,7 @@ struct TuneOptions {
   uint32_t budget = 0;
   uint64_t seed = 0;
   int64_t library_version = 0;
-  std::string tuner = "comot";
+  std::string tuner;  // the server's default when empty
   std::string recent_frames_csv;
 };
 
@@ -36,7 +36,7 @@ std::string TuneReport(const TuneOptions& o, const v1::TuneRequest& request, con
   add("robot tuned", r.robot_params());
   std::string trace;
   for (double reward : r.reward_trace()) trace += (trace.empty() ? "" : " ") + Fixed(reward, 2);
-  return o.platform + " tuned by " + o.tuner + " through library version " + std::to_string(r.library_version()) +
+  return o.platform + " tuned by " + r.tuner() + " through library version " + std::to_string(r.library_version()) +
          " in " + Fixed(1000.0 * r.seconds(), 0) + " ms (" + std::to_string(r.steps()) + " steps)\n\n" +
          table.Render() + "\nreward trace: " + trace + "\n";
 }
@@ -55,7 +55,7 @@ void AddServerTuneCommand(CLI::App& server, const SessionPtr& session) {
   tune->add_option("--library-version", o->library_version, "Map through this version (default: the active one)")
       ->check(CLI::PositiveNumber);
   // Which tuners a server offers is the server's business; it names the ones it has when refusing.
-  tune->add_option("--tuner", o->tuner, "comot, or a baseline: random_search, hill_climb")->capture_default_str();
+  tune->add_option("--tuner", o->tuner, "comot (server default), or a baseline: random_search, hill_climb");
   tune->add_option("--recent-frames", o->recent_frames_csv,
                    std::string("Trajectory CSV (") + kTrajectoryCsvHeader +
                        ") the robots produced under the configuration; seeds the first observation")
@@ -67,7 +67,7 @@ void AddServerTuneCommand(CLI::App& server, const SessionPtr& session) {
     if (budget->count() > 0) request.set_budget(o->budget);
     if (seed->count() > 0) request.set_seed(o->seed);
     if (o->library_version > 0) request.set_library_version(o->library_version);
-    request.set_tuner(o->tuner);
+    if (!o->tuner.empty()) request.set_tuner(o->tuner);
     if (!o->recent_frames_csv.empty()) {
       for (v1::Frame& frame : Require(ParseTrajectoryCsv(ReadFile(o->recent_frames_csv)), o->recent_frames_csv)) {
         *request.add_recent_frames() = std::move(frame);

@@ -25,9 +25,8 @@ Result<RobotDataset> RecordPresets(const std::vector<Preset>& presets, const Run
 }
 
 Result<GrowthResult> GrowLibrary(const SourceStatistics& source, RobotDataset initial, const PlatformDescription& robot,
-                                 const RunOnPlatform& run,
-                                 const TunerFactory& make_tuner, const KnowledgeBase& kb, const GrowthSpec& spec,
-                                 const StoreIteration& store) {
+                                 const RunNamedBehaviour& run, const TunerFactory& make_tuner, const KnowledgeBase& kb,
+                                 const GrowthSpec& spec, const StoreIteration& store) {
   std::vector<size_t> random;
   for (size_t i = 0; i < initial.behaviours.size(); ++i) {
     if (!initial.behaviours[i].collective) random.push_back(i);
@@ -51,8 +50,10 @@ Result<GrowthResult> GrowLibrary(const SourceStatistics& source, RobotDataset in
     const std::unique_ptr<Tuner> tuner = make_tuner(Rng::Derive(spec.seed, 2 * it.iteration).Next());
     it.tuning = TuneRobot(&*library, robot, from.params, *tuner, kb, spec.tuning,
                           Rng::Derive(spec.seed, 2 * it.iteration + 1).Next());
-    Result<RobotBehaviour> tuned = RecordBehaviour(run, "tuned:" + from.name + "#" + std::to_string(it.iteration),
-                                                   it.tuning.robot_chosen, /*collective=*/true, spec.ticks_per_behaviour);
+    const std::string name = "tuned:" + from.name + "#" + std::to_string(it.iteration);
+    const RunOnPlatform run_tuned = [&](const SwarmParams& params, int ticks) { return run(name, params, ticks); };
+    Result<RobotBehaviour> tuned =
+        RecordBehaviour(run_tuned, name, it.tuning.robot_chosen, /*collective=*/true, spec.ticks_per_behaviour);
     if (!tuned.ok()) return tuned.status();
     it.tuned_structured_fraction = RobotStructuredFraction(tuned->raw_rows, kb, &*library);
     result.data.behaviours.push_back(std::move(*tuned));
@@ -65,6 +66,15 @@ Result<GrowthResult> GrowLibrary(const SourceStatistics& source, RobotDataset in
   result.library = std::move(*library);
   result.balanced = result.data.collective_count() >= result.data.random_count();
   return result;
+}
+
+Result<GrowthResult> GrowLibrary(const SourceStatistics& source, RobotDataset initial, const PlatformDescription& robot,
+                                 const RunOnPlatform& run, const TunerFactory& make_tuner, const KnowledgeBase& kb,
+                                 const GrowthSpec& spec, const StoreIteration& store) {
+  const RunNamedBehaviour unnamed = [&](const std::string&, const SwarmParams& params, int ticks) {
+    return run(params, ticks);
+  };
+  return GrowLibrary(source, std::move(initial), robot, unnamed, make_tuner, kb, spec, store);
 }
 
 }  // namespace comot

@@ -58,8 +58,17 @@ struct GrowthResult {
   bool balanced = false;
 };
 
-Result<GrowthResult> GrowLibrary(const SourceStatistics& source, RobotDataset initial, const PlatformDescription& robot, const RunOnPlatform& run,
-                                 const TunerFactory& make_tuner, const KnowledgeBase& kb, const GrowthSpec& spec,
-                                 const StoreIteration& store);
+// Runs a configuration on the platform as the behaviour `name` (the growth loop names each tuned
+// behaviour); the server stores the behaviour first so the run's telemetry is filed under it.
+using RunNamedBehaviour =
+    std::function<Result<Trajectory>(const std::string& name, const SwarmParams& params, int ticks)>;
+
+Result<GrowthResult> GrowLibrary(const SourceStatistics& source, RobotDataset initial, const PlatformDescription& robot,
+                                 const RunNamedBehaviour& run, const TunerFactory& make_tuner, const KnowledgeBase& kb,
+                                 const GrowthSpec& spec, const StoreIteration& store);
+// The same for callers that need no names (simulations).
+Result<GrowthResult> GrowLibrary(const SourceStatistics& source, RobotDataset initial, const PlatformDescription& robot,
+                                 const RunOnPlatform& run, const TunerFactory& make_tuner, const KnowledgeBase& kb,
+                                 const GrowthSpec& spec, const StoreIteration& store);
 
 }  // namespace comot

@@ -103,13 +103,35 @@ TuneResult ComotTuner::Tune(const SwarmParams& start, const PlatformDescription&
                             const ConfigurationEvaluator& evaluate) {
   TuneResult result{start, {}};
   const SwarmParams omega = ActionScale(platform, policy_.omega_fraction());
-  double last_fraction = 0.0;  // as at the start of a training episode: nothing observed yet
+  double last_fraction = observed_start_fraction_.value_or(0.0);
   for (int step = 0; step < budget; ++step) {
     result.chosen = ApplyPerturbation(platform, result.chosen, policy_.Act(result.chosen, last_fraction), omega);
     last_fraction = evaluate(result.chosen);
     result.trace.push_back({result.chosen, last_fraction, Reward(last_fraction)});
   }
   return result;
+}
+
+Result<TunerKind> ParseTunerName(std::string_view name) {
+  std::string allowed;
+  for (size_t i = 0; i < kTunerNames.size(); ++i) {
+    if (name == kTunerNames[i]) return static_cast<TunerKind>(i);
+    allowed += (i == 0 ? "" : ", ") + std::string(kTunerNames[i]);
+  }
+  return Status::InvalidArgument("'" + std::string(name) + "' is not one of " + allowed);
+}
+
+std::unique_ptr<Tuner> MakeTuner(TunerKind kind, const ComotPolicy& policy, uint64_t seed,
+                                 std::optional<double> observed_start_fraction) {
+  switch (kind) {
+    case TunerKind::kComot:
+      return std::make_unique<ComotTuner>(policy, observed_start_fraction);
+    case TunerKind::kRandomSearch:
+      return std::make_unique<RandomSearchTuner>(seed);
+    case TunerKind::kHillClimb:
+      return std::make_unique<HillClimbTuner>(seed);
+  }
+  return nullptr;  // unreachable: the switch names every kind
 }
 
 }  // namespace comot

@@ -1,8 +1,13 @@
 // ComotPolicy: the trained CoMoT actor as an artefact (data/comot_policy.json) — network weights,
 // the bounds that normalise its observation, ω, the algorithm and seed it came from, and the hash of
-// the knowledge base whose reward it was trained on — and ComotTuner, the greedy tuner that uses it.
+// the knowledge base whose reward it was trained on — ComotTuner, the greedy tuner that uses it, and
+// MakeTuner, CoMoT or a baseline by name.
 #pragma once
 
+#include <array>
+#include <cstdint>
+#include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -47,15 +52,36 @@ class ComotPolicy {
 
 // Runs the greedy policy for the whole budget on the running swarm, each step perturbing the last
 // configuration; the final configuration is the one chosen.
+//
+// The policy acts on (configuration, last window's f). A training episode starts with f = 0, nothing
+// observed yet; when the start configuration has already been watched — the robots' recent frames,
+// judged through a library — `observed_start_fraction` is that window's f and the first step acts on
+// it instead.
 class ComotTuner : public Tuner {
  public:
-  explicit ComotTuner(const ComotPolicy& policy) : policy_(policy) {}
+  explicit ComotTuner(const ComotPolicy& policy, std::optional<double> observed_start_fraction = std::nullopt)
+      : policy_(policy), observed_start_fraction_(observed_start_fraction) {}
   std::string name() const override { return "comot"; }
   TuneResult Tune(const SwarmParams& start, const PlatformDescription& platform, int budget,
                   const ConfigurationEvaluator& evaluate) override;
 
  private:
   const ComotPolicy& policy_;
+  std::optional<double> observed_start_fraction_;
 };
+
+// The tuners a caller may choose by name, indexed by TunerKind.
+enum class TunerKind { kComot, kRandomSearch, kHillClimb };
+inline constexpr std::array<std::string_view, 3> kTunerNames = {"comot", "random_search", "hill_climb"};
+
+// INVALID_ARGUMENT listing kTunerNames for any other name.
+Result<TunerKind> ParseTunerName(std::string_view name);
+
+// The tuner of `kind`: CoMoT over `policy`, starting from `observed_start_fraction` when given, or a
+// baseline seeded by `seed`. The baselines do not condition on an observation — they only compare the
+// rewards of their own windows — so they ignore `observed_start_fraction`; CoMoT ignores `seed`, its
+// greedy policy being deterministic.
+std::unique_ptr<Tuner> MakeTuner(TunerKind kind, const ComotPolicy& policy, uint64_t seed,
+                                 std::optional<double> observed_start_fraction = std::nullopt);
 
 }  // namespace comot

@@ -61,10 +61,10 @@ class CoreTest : public ::testing::Test {
   ServiceCore& core() { return *core_; }
 
   BehaviourRecord Behaviour(std::string_view platform, std::string_view name) {
-    Result<std::vector<BehaviourInfo>> all = core().platforms().ListBehaviours(platform);
+    Result<std::vector<BehaviourRecord>> all = core().platforms().ListBehaviours(platform);
     EXPECT_TRUE(all.ok());
-    for (const BehaviourInfo& b : *all) {
-      if (b.behaviour.name == name) return b.behaviour;
+    for (const BehaviourRecord& b : *all) {
+      if (b.name == name) return b;
     }
     ADD_FAILURE() << "no behaviour " << name;
     return {};
@@ -84,13 +84,13 @@ class CoreTest : public ::testing::Test {
 
   // One window of each seeded Sphero preset labelled `label` (both labels when empty).
   void IngestPresetWindows(std::string_view label = "") {
-    Result<std::vector<BehaviourInfo>> all = core().platforms().ListBehaviours(kSphero);
+    Result<std::vector<BehaviourRecord>> all = core().platforms().ListBehaviours(kSphero);
     ASSERT_TRUE(all.ok());
-    for (const BehaviourInfo& b : *all) {
-      if (b.behaviour.origin != "preset" || (!label.empty() && b.behaviour.label != label)) continue;
+    for (const BehaviourRecord& b : *all) {
+      if (b.origin != "preset" || (!label.empty() && b.label != label)) continue;
       const std::int64_t sequence = ++sequence_;
       Result<WindowReceipt> receipt = core().telemetry().IngestWindow(
-          PresetWindow(b.behaviour.name, sequence, static_cast<std::uint64_t>(sequence)));
+          PresetWindow(b.name, sequence, static_cast<std::uint64_t>(sequence)));
       ASSERT_TRUE(receipt.ok()) << receipt.status().message();
     }
   }
@@ -101,26 +101,49 @@ class CoreTest : public ::testing::Test {
   std::int64_t sequence_ = 0;
 };
 
+// The next command for `session` when it is a run job; a cancellation here fails the test.
+inline std::optional<RunJob> NextRunJob(GatewaySession& session, std::chrono::milliseconds timeout) {
+  std::optional<GatewayCommand> command = session.NextCommand(timeout);
+  if (!command) return std::nullopt;
+  if (const RunJob* job = std::get_if<RunJob>(&*command)) return *job;
+  ADD_FAILURE() << "expected a run job, got a cancellation of " << std::get<RunCancellation>(*command).run_id;
+  return std::nullopt;
+}
+
 // A Sphero gateway in a thread. `on_run` sees each run job (numbered from 1) before the simulation
 // runs it and may intervene — close the session, touch the store, block — returning false to leave
-// the run uncompleted.
+// the run uncompleted. Like the gRPC gateway link, it stores the run's telemetry (one window, tagged
+// with the run's behaviour) before it reports the run complete.
 class SimulatedSpheroGateway {
  public:
   using RunHook = std::function<bool(const RunJob& job, int run, GatewaySession& session)>;
 
-  explicit SimulatedSpheroGateway(GatewayHub& hub, RunHook on_run = {}, std::string id = "sphero-sim") {
+  explicit SimulatedSpheroGateway(ServiceCore& core, RunHook on_run = {}, std::string id = "sphero-sim") {
     Result<std::shared_ptr<GatewaySession>> session =
-        hub.Register({std::move(id), std::string(kSphero), 3, 200.0, 200.0});
+        core.gateways().Register({id, std::string(kSphero), 3, 200.0, 200.0});
     EXPECT_TRUE(session.ok()) << session.status().message();
     session_ = *session;
-    thread_ = std::thread([this, on_run = std::move(on_run)] {
+    thread_ = std::thread([this, &core, id, on_run = std::move(on_run)] {
       while (!stop_ && !session_->closed()) {
-        std::optional<RunJob> job = session_->NextRunJob(std::chrono::milliseconds(20));
-        if (!job) continue;
+        std::optional<GatewayCommand> command = session_->NextCommand(std::chrono::milliseconds(20));
+        if (!command) continue;
+        if (std::holds_alternative<RunCancellation>(*command)) {
+          ++cancellations_;
+          continue;
+        }
+        const RunJob* job = &std::get<RunJob>(*command);
         const int run = ++runs_;
         if (on_run && !on_run(*job, run, *session_)) continue;
-        const Trajectory trajectory = RecordSphero(job->params, job->ticks, job->seed);
-        EXPECT_TRUE(session_->CompleteRun(job->run_id, trajectory.frames).ok());
+        TelemetryWindowInput window;
+        window.gateway_id = id;
+        window.sequence = run;
+        window.platform = std::string(kSphero);
+        if (job->behaviour_id != 0) window.behaviour_id = job->behaviour_id;
+        else window.params = job->params;
+        window.frames = RecordSphero(job->params, job->ticks, job->seed).frames;
+        Result<WindowReceipt> stored = core.telemetry().IngestWindow(window);
+        EXPECT_TRUE(stored.ok()) << stored.status().message();
+        EXPECT_TRUE(session_->CompleteRun(job->run_id, std::move(window.frames)).ok());
       }
     });
   }
@@ -133,12 +156,14 @@ class SimulatedSpheroGateway {
   }
 
   int runs() const { return runs_; }
+  int cancellations() const { return cancellations_; }
   GatewaySession& session() { return *session_; }
 
  private:
   std::shared_ptr<GatewaySession> session_;
   std::atomic<bool> stop_{false};
   std::atomic<int> runs_{0};
+  std::atomic<int> cancellations_{0};
   std::thread thread_;
 };
 

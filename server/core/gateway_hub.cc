@@ -15,7 +15,7 @@ namespace comot {
 struct GatewaySession::Connection {
   GatewayRegistration registration;
   PlatformDescription platform;
-  std::deque<RunJob> queue;  // runs not yet taken by NextRunJob
+  std::deque<GatewayCommand> queue;  // commands not yet taken by NextCommand
   bool closed = false;
 };
 
@@ -70,13 +70,13 @@ GatewaySession::~GatewaySession() { Close(); }
 
 const GatewayRegistration& GatewaySession::registration() const { return connection_->registration; }
 
-std::optional<RunJob> GatewaySession::NextRunJob(std::chrono::milliseconds timeout) {
+std::optional<GatewayCommand> GatewaySession::NextCommand(std::chrono::milliseconds timeout) {
   std::unique_lock lock(shared_->mutex);
   shared_->changed.wait_for(lock, timeout, [&] { return connection_->closed || !connection_->queue.empty(); });
   if (connection_->closed || connection_->queue.empty()) return std::nullopt;
-  RunJob job = std::move(connection_->queue.front());
+  GatewayCommand command = std::move(connection_->queue.front());
   connection_->queue.pop_front();
-  return job;
+  return command;
 }
 
 Status GatewaySession::CompleteRun(std::string_view run_id, std::vector<TrajectoryFrame> frames) {
@@ -187,6 +187,7 @@ Result<Trajectory> GatewayHub::Run(std::string_view platform, RunJob job, const 
 
   const auto deadline = Clock::now() + timeout;
   Result<Trajectory> outcome = Status::Internal("run " + run_id + " ended without an outcome");
+  bool gave_up = false;  // the server stops waiting: the gateway must stop running
   for (;;) {
     GatewaySession::Shared::PendingRun& run = shared_->pending.at(run_id);
     if (run.result) {
@@ -199,18 +200,27 @@ Result<Trajectory> GatewayHub::Run(std::string_view platform, RunJob job, const 
     }
     if (cancelled && cancelled()) {
       outcome = Status::Cancelled("run " + run_id + " cancelled");
+      gave_up = true;
       break;
     }
     if (Clock::now() >= deadline) {
       outcome = Status::FailedPrecondition(
           "gateway " + gateway_id + " did not finish run " + run_id + " within " +
           std::to_string(std::chrono::duration_cast<std::chrono::seconds>(timeout).count()) + " s");
+      gave_up = true;
       break;
     }
     shared_->changed.wait_until(lock, std::min(deadline, Clock::now() + kCancelPoll));
   }
   shared_->pending.erase(run_id);
-  std::erase_if(gateway->queue, [&](const RunJob& queued) { return queued.run_id == run_id; });
+  const size_t never_sent = std::erase_if(gateway->queue, [&](const GatewayCommand& queued) {
+    const RunJob* run = std::get_if<RunJob>(&queued);
+    return run != nullptr && run->run_id == run_id;
+  });
+  if (gave_up && never_sent == 0 && !gateway->closed) {
+    gateway->queue.push_back(RunCancellation{run_id, outcome.status().message()});
+    shared_->changed.notify_all();
+  }
   return outcome;
 }
 

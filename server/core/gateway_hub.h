@@ -5,13 +5,15 @@
 // real robots here.
 //
 // The session is what the GatewayService stream adapter drives: its writer thread blocks in
-// NextRunJob and sends each job; its reader thread reports CompleteRun or FailRun; when the stream
-// ends it calls Close (dropping the session does too). Everything is thread-safe; nothing here knows
-// gRPC.
+// NextCommand and sends each run job or cancellation; its reader thread reports CompleteRun or
+// FailRun; when the stream ends it calls Close (dropping the session does too). Everything is
+// thread-safe; nothing here knows gRPC.
 //
 // A run fails — and the job waiting on it with it — when the gateway reports failure, disconnects,
 // sends frames that break the telemetry rules, or takes longer than max(30 s, 3 × the run's robot
-// time). A second registration with the same gateway id replaces the first session (a reconnect).
+// time). When the server gives up on a run the gateway has already taken (cancelled, timed out) the
+// gateway is told to stop it, so its robots do not keep running a configuration nobody waits for.
+// A second registration with the same gateway id replaces the first session (a reconnect).
 #pragma once
 
 #include <chrono>
@@ -21,6 +23,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <variant>
 #include <vector>
 
 #include "engine/common/status.h"
@@ -41,11 +44,20 @@ struct GatewayRegistration {
 struct RunJob {
   std::string run_id;  // names the run in CompleteRun / FailRun; set by the hub
   std::string job_id;  // the job the run serves
+  std::int64_t behaviour_id = 0;  // the stored behaviour being run: its windows are filed under it
   SwarmParams params;  // platform units, within its bounds
   int ticks = 0;
   double tick_seconds = 0.0;
   std::uint64_t seed = 0;  // placement of simulated robots; real ones ignore it
 };
+
+// "Stop run `run_id`": the server no longer waits for it.
+struct RunCancellation {
+  std::string run_id;
+  std::string reason;  // for the gateway's log
+};
+
+using GatewayCommand = std::variant<RunJob, RunCancellation>;
 
 struct GatewayHubOptions {
   std::chrono::milliseconds min_run_timeout{30'000};
@@ -65,8 +77,9 @@ class GatewaySession {
 
   const GatewayRegistration& registration() const;
 
-  // The next run for this gateway, waiting up to `timeout`; none on timeout or once closed.
-  std::optional<RunJob> NextRunJob(std::chrono::milliseconds timeout);
+  // The next command for this gateway — a run to start or a run to stop, in the order they arose —
+  // waiting up to `timeout`; none on timeout or once closed.
+  std::optional<GatewayCommand> NextCommand(std::chrono::milliseconds timeout);
   // The frames of a finished run (normally one per tick). NOT_FOUND when this gateway has no such
   // run waiting (it failed or timed out meanwhile); INVALID_ARGUMENT for frames that break the
   // telemetry rules, which also fails the run.

@@ -5,7 +5,6 @@
 
 #include "engine/platform/platform_json.h"
 #include "server/core/library_versions.h"
-#include "server/core/stored_frames.h"
 #include "storage/store_transaction.h"
 
 namespace comot {
@@ -27,12 +26,17 @@ nlohmann::ordered_json IterationMetrics(const GrowthIteration& it, const GrowthJ
 
 }  // namespace
 
-std::string GrowthGatewayId(std::string_view job_id) { return "growth-" + std::string(job_id); }
-
-Status GrowthRecorder::Record(const GrowthIteration& it, const RobotDataset& data, const Trajectory& tuned_run) {
+Status GrowthRecorder::Record(const GrowthIteration& it, std::int64_t tuned_behaviour_id) {
   const std::string& platform = context_.platform.name;
+  std::int64_t tuned_windows = tuned_windows_;
+  if (it.iteration > 0) {
+    Result<BehaviourRecord> tuned = store_.GetBehaviour(tuned_behaviour_id);
+    if (!tuned.ok()) return tuned.status();
+    tuned_windows += tuned->window_count;
+  }
   const LibraryVersionRecord version =
-      VersionRecordOf(it.library, "grow", context_.job_id, "growth iteration " + std::to_string(it.iteration));
+      VersionRecordOf(it.library, "grow", context_.job_id, "growth iteration " + std::to_string(it.iteration),
+                      context_.initial_windows + tuned_windows);
   const double progress = context_.planned_iterations > 0
                               ? std::min(1.0, static_cast<double>(it.iteration) / context_.planned_iterations)
                               : 0;
@@ -45,26 +49,6 @@ Status GrowthRecorder::Record(const GrowthIteration& it, const RobotDataset& dat
   job_progress.message = progress_message;
   int stored_version = 0;
   Status status = store_.Transact([&](StoreTransaction& t) -> Status {
-    std::int64_t tuned_behaviour_id = 0;
-    if (it.iteration > 0) {
-      Result<BehaviourRecord> tuned = t.AddBehaviour({0, platform, data.behaviours.back().name + "@" + context_.job_id,
-                                                      "tuned", "collective", it.tuning.robot_chosen, 0});
-      if (!tuned.ok()) return tuned.status();
-      tuned_behaviour_id = tuned->id;
-      Result<std::vector<std::uint8_t>> blob = EncodeTrajectoryFrames(tuned_run.frames);
-      if (!blob.ok()) return blob.status();
-      TelemetryWindow window;
-      window.platform = platform;
-      window.behaviour_id = tuned_behaviour_id;
-      window.gateway_id = GrowthGatewayId(context_.job_id);
-      window.sequence = it.iteration;
-      window.robots = context_.platform.agent_count;
-      window.frames = static_cast<int>(tuned_run.frames.size());
-      window.tick_seconds = context_.platform.tick_seconds;
-      window.label = "collective";
-      window.frames_blob = std::move(*blob);
-      if (Result<WindowAck> ack = t.InsertWindow(window); !ack.ok()) return ack.status();
-    }
     Result<int> added = t.AddLibraryVersionAndActivate(version);
     if (!added.ok()) return added.status();
     stored_version = *added;
@@ -80,6 +64,7 @@ Status GrowthRecorder::Record(const GrowthIteration& it, const RobotDataset& dat
   if (!status.ok()) return status;
   last_version_ = stored_version;
   iterations_ = it.iteration;
+  tuned_windows_ = tuned_windows;
   observer_.OnActiveLibrary(platform, stored_version, it.library.random_behaviours, it.library.collective_behaviours);
   on_job_changed_();
   return Status::Ok();

@@ -1,8 +1,9 @@
-// GrowthRecorder: where a growth job's engine loop (GrowLibrary) stores each iteration. One iteration
-// is one transaction — the tuned behaviour (origin "tuned", label "collective") with the telemetry of
-// its run, the rebuilt library as a new active version, a growth-history row and the job's progress
-// — so a crash, a cancelled job or a failed write leaves whole iterations only: every stored version
-// is one the loop completed, and the history never names a version that is not there.
+// GrowthRecorder: where a growth job's engine loop (GrowLibrary) stores each iteration. The tuned
+// behaviour and its telemetry are already stored (the job stores a behaviour before a gateway runs
+// it, and the gateway's windows as they arrive); one iteration is then one transaction — the rebuilt
+// library as a new active version, a growth-history row naming the tuned behaviour, and the job's
+// progress — so a crash, a cancelled job or a failed write leaves whole iterations only: every stored
+// version is one the loop completed, and the history never names a version that is not there.
 #pragma once
 
 #include <cstdint>
@@ -19,14 +20,12 @@
 
 namespace comot {
 
-// The gateway id the job's own telemetry windows are stored under (sequence = iteration).
-std::string GrowthGatewayId(std::string_view job_id);
-
 struct GrowthJobContext {
   std::string job_id;
   PlatformDescription platform;
-  int planned_iterations = 0;                         // for progress: min(max_iterations, random behaviours)
+  int planned_iterations = 0;                         // for progress: min(max_steps, random behaviours)
   std::map<std::string, std::int64_t> behaviour_ids;  // stored id of each initial behaviour, by name
+  std::int64_t initial_windows = 0;                   // telemetry windows of the initial behaviours
 };
 
 class GrowthRecorder {
@@ -35,8 +34,9 @@ class GrowthRecorder {
   GrowthRecorder(Store& store, GrowthJobContext context, CoreObserver& observer, std::function<void()> on_job_changed)
       : store_(store), context_(std::move(context)), observer_(observer), on_job_changed_(std::move(on_job_changed)) {}
 
-  // Stores one iteration; `tuned_run` is the run of the behaviour it added (unused for iteration 0).
-  Status Record(const GrowthIteration& iteration, const RobotDataset& data, const Trajectory& tuned_run);
+  // Stores one iteration; `tuned_behaviour_id` is the stored behaviour it added (unused for
+  // iteration 0).
+  Status Record(const GrowthIteration& iteration, std::int64_t tuned_behaviour_id);
 
   std::optional<int> last_version() const { return last_version_; }
   int iterations() const { return iterations_; }  // iterations after the initial library
@@ -48,6 +48,7 @@ class GrowthRecorder {
   std::function<void()> on_job_changed_;
   std::optional<int> last_version_;
   int iterations_ = 0;
+  std::int64_t tuned_windows_ = 0;  // windows of the behaviours added so far
 };
 
 }  // namespace comot

@@ -4,6 +4,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/common/rng.h"
+#include "engine/platform/param_sampling.h"
 #include "engine/transfer/library_growth.h"
 #include "server/core/growth_recorder.h"
 #include "server/core/library_versions.h"
@@ -14,7 +15,8 @@ namespace comot {
 namespace {
 
 constexpr std::string_view kGrowKind = "grow";
-constexpr int kMaxGrowthIterations = 1000;
+constexpr int kMaxGrowthSteps = 1000;
+constexpr int kMaxInitialRandomBehaviours = 1000;
 
 bool IsFinal(std::string_view state) { return state == "succeeded" || state == "failed" || state == "cancelled"; }
 
@@ -24,9 +26,10 @@ bool Differs(const JobRecord& a, const JobRecord& b) {
 }
 
 std::string SpecJson(const GrowthRequest& r, int ticks) {
-  return nlohmann::ordered_json{{"run_seconds", r.run_seconds},
+  return nlohmann::ordered_json{{"initial_random_behaviours", r.initial_random_behaviours},
+                                {"run_seconds", r.run_seconds},
                                 {"ticks_per_behaviour", ticks},
-                                {"max_iterations", r.max_iterations},
+                                {"max_steps", r.max_steps},
                                 {"tune_budget", r.tune_budget},
                                 {"seed", r.seed},
                                 {"configuration", ConfigurationTransferName(r.options.configuration)},
@@ -71,8 +74,12 @@ Result<JobRecord> JobRunner::StartGrowth(std::string_view platform, const Growth
   COMOT_RETURN_IF_ERROR(ValidateLibraryOptions(request.options, artefacts_));
   Result<int> ticks = TicksFor(request.run_seconds, *description);
   if (!ticks.ok()) return ticks.status();
-  if (request.max_iterations < 1 || request.max_iterations > kMaxGrowthIterations) {
-    return Status::InvalidArgument("max_iterations must be within [1, " + std::to_string(kMaxGrowthIterations) + "]");
+  if (request.max_steps < 1 || request.max_steps > kMaxGrowthSteps) {
+    return Status::InvalidArgument("max_steps must be within [1, " + std::to_string(kMaxGrowthSteps) + "]");
+  }
+  if (request.initial_random_behaviours < 0 || request.initial_random_behaviours > kMaxInitialRandomBehaviours) {
+    return Status::InvalidArgument("initial_random_behaviours must be within [0, " +
+                                   std::to_string(kMaxInitialRandomBehaviours) + "]");
   }
   if (request.tune_budget < 1 || request.tune_budget > kMaxTuneBudget) {
     return Status::InvalidArgument("tune_budget must be within [1, " + std::to_string(kMaxTuneBudget) + "]");
@@ -82,10 +89,11 @@ Result<JobRecord> JobRunner::StartGrowth(std::string_view platform, const Growth
   }
   Result<StoredRobotData> initial = LoadStoredRobotData(store_, platform, BehaviourSelection::kRandomOnly);
   if (!initial.ok()) return initial.status();
-  if (initial->data.behaviours.empty()) {
+  if (initial->data.behaviours.empty() && request.initial_random_behaviours == 0) {
     return Status::FailedPrecondition(
         "platform " + std::string(platform) +
-        " has no behaviour labelled random with telemetry windows to grow a library from");
+        " has no behaviour labelled random with telemetry windows to grow a library from; "
+        "set initial_random_behaviours to draw some");
   }
 
   std::lock_guard lock(workers_mutex_);
@@ -115,44 +123,76 @@ Result<JobRecord> JobRunner::StartGrowth(std::string_view platform, const Growth
   return job;
 }
 
-void JobRunner::RunGrowth(const GrowthPlan& plan, Worker& worker) {
+void JobRunner::RunGrowth(GrowthPlan& plan, Worker& worker) {
   const std::string& id = plan.job_id;
   const std::string& platform = plan.platform.name;
+  const int to_draw = plan.request.initial_random_behaviours;
   JobUpdate running;
   running.state = "running";
-  running.message = "growing from " + std::to_string(plan.initial.data.behaviours.size()) + " random behaviours";
+  running.message = "growing from " + std::to_string(plan.initial.data.behaviours.size()) + " stored and " +
+                    std::to_string(to_draw) + " drawn random behaviours";
   UpdateJob(id, running, "queued");
 
-  GrowthJobContext context{
-      id, plan.platform, std::min(plan.request.max_iterations, plan.initial.data.random_count()), {}};
+  // Robot placements and drawn behaviours: their own streams of the job's seed (GrowLibrary derives
+  // tuning seeds from it).
+  Rng placements = Rng::Derive(plan.request.seed, 0);
+  Rng draws = Rng::Derive(plan.request.seed, 1);
+  const auto cancelled = [&] { return worker.cancel.load(); };
+  std::int64_t last_run_behaviour_id = 0;
+  // Runs a configuration on a gateway as a new behaviour, stored first (see the header).
+  const auto run_as = [&](std::string_view origin, std::string_view label) -> RunNamedBehaviour {
+    return [&, origin, label](const std::string& name, const SwarmParams& params, int ticks) -> Result<Trajectory> {
+      if (cancelled()) return Status::Cancelled("job " + id + " was cancelled");
+      Result<BehaviourRecord> stored = store_.AddBehaviour(
+          {0, platform, name + "@" + id, std::string(origin), std::string(label), params, 0});
+      if (!stored.ok()) return stored.status();
+      last_run_behaviour_id = stored->id;
+      return gateways_.Run(platform, {"", id, stored->id, params, ticks, plan.platform.tick_seconds, placements.Next()},
+                           cancelled);
+    };
+  };
+
+  Status drawn = Status::Ok();
+  const RunNamedBehaviour run_sampled = run_as("sampled", "random");
+  for (int k = 1; k <= to_draw && drawn.ok(); ++k) {
+    JobUpdate sampling;
+    sampling.message = "running drawn random behaviour " + std::to_string(k) + " of " + std::to_string(to_draw);
+    UpdateJob(id, sampling);
+    const std::string name = "sampled-" + std::to_string(k);
+    Result<RobotBehaviour> behaviour = RecordBehaviour(
+        [&](const SwarmParams& params, int ticks) { return run_sampled(name, params, ticks); }, name,
+        SampleUniform(plan.platform, draws), /*collective=*/false, plan.ticks);
+    drawn = behaviour.status();
+    if (!behaviour.ok()) break;
+    Result<BehaviourRecord> stored = store_.GetBehaviour(last_run_behaviour_id);
+    drawn = stored.status();
+    if (!stored.ok()) break;
+    plan.initial.data.behaviours.push_back(std::move(*behaviour));
+    plan.initial.behaviour_ids.push_back(stored->id);
+    plan.initial.windows += stored->window_count;
+  }
+
+  GrowthJobContext context{id, plan.platform, std::min(plan.request.max_steps, plan.initial.data.random_count()), {},
+                           plan.initial.windows};
   for (size_t i = 0; i < plan.initial.behaviour_ids.size(); ++i) {
     context.behaviour_ids.emplace(plan.initial.data.behaviours[i].name, plan.initial.behaviour_ids[i]);
   }
   GrowthRecorder recorder(store_, std::move(context), observer_, [this] { NotifyJobChanged(); });
-
-  // Robot placements: their own stream of the job's seed (GrowLibrary derives tuning seeds from it).
-  Rng placements = Rng::Derive(plan.request.seed, 0);
-  Trajectory tuned_run;  // the latest run, stored with the iteration it belongs to
-  const RunOnPlatform run = [&](const SwarmParams& params, int ticks) -> Result<Trajectory> {
-    Result<Trajectory> trajectory =
-        gateways_.Run(platform, {"", id, params, ticks, plan.platform.tick_seconds, placements.Next()},
-                      [&] { return worker.cancel.load(); });
-    if (trajectory.ok()) tuned_run = *trajectory;
-    return trajectory;
-  };
   GrowthSpec spec;
   spec.library = plan.request.options;
   spec.tuning.budget = plan.request.tune_budget;
   spec.ticks_per_behaviour = plan.ticks;
-  spec.max_iterations = plan.request.max_iterations;
+  spec.max_iterations = plan.request.max_steps;
   spec.seed = plan.request.seed;
   const TunerFactory comot = [&](uint64_t) { return std::make_unique<ComotTuner>(artefacts_.policy); };
   const Result<GrowthResult> grown =
-      GrowLibrary(artefacts_.source_statistics, plan.initial.data, plan.platform, run, comot, artefacts_.knowledge_base,
-                  spec, [&](const GrowthIteration& iteration, const RobotDataset& data) -> Status {
-                    if (worker.cancel) return Status::Cancelled("job " + id + " was cancelled");
-                    return recorder.Record(iteration, data, tuned_run);
-                  });
+      !drawn.ok() ? Result<GrowthResult>(drawn)
+                  : GrowLibrary(artefacts_.source_statistics, plan.initial.data, plan.platform,
+                                run_as("tuned", "collective"), comot, artefacts_.knowledge_base, spec,
+                                [&](const GrowthIteration& iteration, const RobotDataset&) -> Status {
+                                  if (cancelled()) return Status::Cancelled("job " + id + " was cancelled");
+                                  return recorder.Record(iteration, last_run_behaviour_id);
+                                });
 
   nlohmann::json result = {
       {"library_version", nullptr}, {"steps", recorder.iterations()}, {"balanced", grown.ok() && grown->balanced}};
@@ -168,7 +208,7 @@ void JobRunner::RunGrowth(const GrowthPlan& plan, Worker& worker) {
   if (grown.ok()) {
     final_update.state = "succeeded";
     final_update.progress = 1.0;
-    final_update.message = (grown->balanced ? "balanced" : "stopped at max_iterations unbalanced") + after;
+    final_update.message = (grown->balanced ? "balanced" : "stopped at max_steps unbalanced") + after;
   } else if (grown.status().code() == Status::Code::kCancelled) {
     final_update.state = "cancelled";
     final_update.message = "cancelled" + after;

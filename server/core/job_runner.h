@@ -1,8 +1,14 @@
 // JobRunner: long-running work as jobs — the JobService, and LibraryService's GrowLibrary. A growth
 // job runs the engine's iterative loop (GrowLibrary, Fig. 4) on a worker thread: it starts from the
-// platform's stored random behaviours with telemetry, tunes them through the library with CoMoT, runs
-// each tuned configuration on a connected gateway (GatewayHub), and stores every iteration as one
-// transaction (GrowthRecorder) until collective and random behaviours balance or the iteration cap.
+// platform's stored random behaviours with telemetry plus, when asked, random behaviours it draws
+// within the bounds and runs first (origin "sampled"), tunes them through the library with CoMoT,
+// runs each tuned configuration on a connected gateway (GatewayHub), and stores every iteration as
+// one transaction (GrowthRecorder) until collective and random behaviours balance or the step cap.
+//
+// Every behaviour a gateway runs is stored before its run starts and named in the RunJob, so the
+// gateway's windows — acknowledged, hence stored, as they arrive — are filed under it once. A job
+// cancelled mid-run keeps that behaviour and its telemetry (acknowledged data is never dropped) but
+// no library version names it.
 //
 // Jobs live in the store, so they survive the process: GetJob/ListJobs read it, and jobs a crash left
 // running are marked failed when the store opens. Cancelling sets a flag the loop checks before each
@@ -35,12 +41,15 @@
 
 namespace comot {
 
+// The defaults are the contract's (GrowLibraryRequest): a front end passes a field left 0 as the
+// default here.
 struct GrowthRequest {
-  LibraryOptions options;            // every rebuild of the run uses them
-  double run_seconds = 30.0;         // robot time per tuned behaviour (the paper's ≈ 30 s scenarios)
-  int max_iterations = 24;           // 1 … 1000; the loop also stops when the counts balance
-  int tune_budget = kMaxTuneBudget;  // CoMoT steps per tuned behaviour
-  std::uint64_t seed = 1;            // tuning swarms and robot placements derive from it
+  LibraryOptions options;                // every rebuild of the run uses them
+  int initial_random_behaviours = 0;     // 0 … 1000 to draw and run before growing
+  double run_seconds = 60.0;             // robot time per behaviour run
+  int max_steps = 50;                    // 1 … 1000; the loop also stops when the counts balance
+  int tune_budget = kDefaultTuneBudget;  // 1 … kMaxTuneBudget CoMoT steps per tuned behaviour
+  std::uint64_t seed = 1;                // drawn behaviours, tuning swarms and placements derive from it
 };
 
 class JobRunner {
@@ -54,8 +63,8 @@ class JobRunner {
 
   // Starts a growth job and returns it (queued; its worker moves it to running at once).
   // INVALID_ARGUMENT for bad request fields; FAILED_PRECONDITION when no gateway of the platform is
-  // connected, a growth job of the platform is already running, or the platform has no random
-  // behaviour with telemetry to start from.
+  // connected, a growth job of the platform is already running, or there is nothing to start from
+  // (no stored random behaviour with telemetry and none to draw).
   Result<JobRecord> StartGrowth(std::string_view platform, const GrowthRequest& request);
 
   // Asks a running job to stop (FAILED_PRECONDITION for a finished one); returns it as it is now.
@@ -80,7 +89,7 @@ class JobRunner {
   };
   struct GrowthPlan;
 
-  void RunGrowth(const GrowthPlan& plan, Worker& worker);
+  void RunGrowth(GrowthPlan& plan, Worker& worker);
   // Writes a job change and wakes watchers; `from_state` set when the state changes.
   Status UpdateJob(const std::string& id, const JobUpdate& update, std::string_view from_state = {});
   void NotifyJobChanged();

@@ -5,13 +5,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <condition_variable>
 #include <mutex>
 #include <thread>
 #include <nlohmann/json.hpp>
 
 #include "server/core/core_test_support.h"
-#include "server/core/growth_recorder.h"
 
 namespace comot {
 namespace {
@@ -94,7 +94,9 @@ class GrowthTest : public CoreTest {
   size_t Behaviours() { return core().platforms().ListBehaviours(kSphero)->size(); }
 
   // Every growth row names a stored version of the job, and every version but the first has a row.
-  void ExpectWholeIterations(const std::string& job_id) {
+  // Each tuned behaviour's one window is stored once, under it; `unfinished_runs` behaviours were
+  // stored for runs whose iteration never completed.
+  void ExpectWholeIterations(const std::string& job_id, size_t unfinished_runs = 0) {
     const std::vector<LibraryVersionInfo> versions = *core().libraries().ListLibraryVersions(kSphero);
     const std::vector<GrowthRecord> rows = *core().libraries().GrowthHistory(kSphero);
     ASSERT_EQ(rows.size() + 1, versions.size());
@@ -107,14 +109,21 @@ class GrowthTest : public CoreTest {
       }
     }
     EXPECT_EQ(Windows(), static_cast<std::int64_t>(6 + rows.size()));
-    EXPECT_EQ(Behaviours(), 12 + rows.size());
+    EXPECT_EQ(Behaviours(), 12 + rows.size() + unfinished_runs);
+    for (const GrowthRecord& row : rows) {
+      const auto tuned_id = nlohmann::json::parse(row.metrics_json)["tuned_behaviour_id"].get<std::int64_t>();
+      EXPECT_EQ(store().GetBehaviour(tuned_id)->window_count, 1) << "iteration " << row.iteration;
+    }
+    for (size_t i = 1; i < versions.size(); ++i) {
+      EXPECT_EQ(versions[i].record.window_count, static_cast<std::int64_t>(6 + i)) << "version " << i + 1;
+    }
   }
 };
 
 TEST_F(GrowthTest, StartingChecksItsPreconditions) {
   EXPECT_THAT(core().jobs().StartGrowth(kSphero, Request()).status().message(),
               HasSubstr("no gateway connected for platform spherobolt"));
-  SimulatedSpheroGateway gateway(core().gateways());
+  SimulatedSpheroGateway gateway(core());
   GrowthRequest bad = Request();
   bad.run_seconds = 0;
   EXPECT_THAT(core().jobs().StartGrowth(kSphero, bad).status().message(), HasSubstr("run_seconds"));
@@ -122,8 +131,12 @@ TEST_F(GrowthTest, StartingChecksItsPreconditions) {
   bad.run_seconds = 4097 * 0.25;
   EXPECT_THAT(core().jobs().StartGrowth(kSphero, bad).status().message(), HasSubstr("4096 frames"));
   bad = Request();
-  bad.max_iterations = 0;
-  EXPECT_THAT(core().jobs().StartGrowth(kSphero, bad).status().message(), HasSubstr("max_iterations"));
+  bad.max_steps = 0;
+  EXPECT_THAT(core().jobs().StartGrowth(kSphero, bad).status().message(), HasSubstr("max_steps must be within"));
+  bad = Request();
+  bad.initial_random_behaviours = 1001;
+  EXPECT_THAT(core().jobs().StartGrowth(kSphero, bad).status().message(),
+              HasSubstr("initial_random_behaviours must be within [0, 1000]"));
   bad = Request();
   bad.options.view = FeatureView::kRecognition7;
   EXPECT_THAT(core().jobs().StartGrowth(kSphero, bad).status().message(), HasSubstr("options.view"));
@@ -137,14 +150,17 @@ TEST_F(GrowthTest, StartingChecksItsPreconditions) {
   const Status no_data = core().jobs().StartGrowth("empty", Request()).status();
   EXPECT_EQ(no_data.code(), Status::Code::kFailedPrecondition);
   EXPECT_THAT(no_data.message(), HasSubstr("no behaviour labelled random with telemetry"));
+  EXPECT_THAT(no_data.message(), HasSubstr("set initial_random_behaviours"));
   EXPECT_TRUE(core().jobs().ListJobs()->empty());
 }
 
 TEST_F(GrowthTest, GrowthTunesEveryRandomBehaviourUntilTheCountsBalance) {
   std::vector<double> progress_at_run;  // the job's progress whenever the gateway is asked to run
   std::string job_id;
-  SimulatedSpheroGateway gateway(core().gateways(), [&](const RunJob& job, int, GatewaySession&) {
+  std::vector<RunJob> runs;
+  SimulatedSpheroGateway gateway(core(), [&](const RunJob& job, int, GatewaySession&) {
     progress_at_run.push_back(core().jobs().GetJob(job.job_id)->progress);
+    runs.push_back(job);
     return true;
   });
   Result<JobRecord> started = core().jobs().StartGrowth(kSphero, Request());
@@ -162,6 +178,13 @@ TEST_F(GrowthTest, GrowthTunesEveryRandomBehaviourUntilTheCountsBalance) {
   EXPECT_EQ(result["steps"], 6);
   EXPECT_EQ(result["balanced"], true);
   EXPECT_EQ(progress_at_run, (std::vector<double>{0, 1 / 6.0, 2 / 6.0, 3 / 6.0, 4 / 6.0, 5 / 6.0}));
+  // Each run names the tuned behaviour it runs, stored before the run with exactly its parameters.
+  for (const RunJob& run : runs) {
+    Result<BehaviourRecord> behaviour = store().GetBehaviour(run.behaviour_id);
+    ASSERT_TRUE(behaviour.ok()) << run.run_id;
+    EXPECT_EQ(behaviour->origin, "tuned");
+    EXPECT_EQ(behaviour->params.values, run.params.values);
+  }
 
   EXPECT_EQ(Versions(), 7u);
   ExpectWholeIterations(job_id);
@@ -210,7 +233,7 @@ TEST_F(GrowthTest, GrowthTunesEveryRandomBehaviourUntilTheCountsBalance) {
 
 TEST_F(GrowthTest, ACancelledJobKeepsTheIterationsItStored) {
   Gate released;
-  SimulatedSpheroGateway gateway(core().gateways(), [&](const RunJob&, int run, GatewaySession&) {
+  SimulatedSpheroGateway gateway(core(), [&](const RunJob&, int run, GatewaySession&) {
     if (run == 3) released.Wait();  // hold the third run until the test has cancelled
     return run != 3;
   });
@@ -227,13 +250,16 @@ TEST_F(GrowthTest, ACancelledJobKeepsTheIterationsItStored) {
   EXPECT_THAT(done.message, HasSubstr("cancelled after 2 iterations"));
   EXPECT_DOUBLE_EQ(done.progress, 2 / 6.0);
   EXPECT_EQ(Versions(), 3u);
-  ExpectWholeIterations(started->id);
+  ExpectWholeIterations(started->id, /*unfinished_runs=*/1);
+  // The gateway had taken the third run, so it was told to stop it.
+  for (int i = 0; i < 500 && gateway.cancellations() == 0; ++i) std::this_thread::sleep_for(10ms);
+  EXPECT_EQ(gateway.cancellations(), 1);
   EXPECT_EQ(core().jobs().CancelJob(started->id).status().code(), Status::Code::kFailedPrecondition);
   EXPECT_EQ(core().jobs().CancelJob("nope").status().code(), Status::Code::kNotFound);
 }
 
 TEST_F(GrowthTest, AGatewayThatLeavesMidRunFailsTheJobAndKeepsTheVersionsSoFar) {
-  SimulatedSpheroGateway gateway(core().gateways(), [&](const RunJob&, int run, GatewaySession& session) {
+  SimulatedSpheroGateway gateway(core(), [&](const RunJob&, int run, GatewaySession& session) {
     if (run == 2) session.Close();
     return run != 2;
   });
@@ -243,33 +269,101 @@ TEST_F(GrowthTest, AGatewayThatLeavesMidRunFailsTheJobAndKeepsTheVersionsSoFar) 
   EXPECT_EQ(done.state, "failed");
   EXPECT_THAT(done.message, HasSubstr("disconnected during run"));
   EXPECT_EQ(Versions(), 2u);
-  ExpectWholeIterations(started->id);
+  ExpectWholeIterations(started->id, /*unfinished_runs=*/1);
   EXPECT_EQ(nlohmann::json::parse(done.result_json)["library_version"], 2);
 }
 
 TEST_F(GrowthTest, AnIterationWhoseStoreFailsMidwayLeavesNoPartialRows) {
-  // While the first tuned behaviour runs, a window takes the (gateway id, sequence) the iteration's
-  // window will need: the iteration stores its behaviour, then fails on the window, and must take the
-  // behaviour back with everything else.
-  SimulatedSpheroGateway gateway(core().gateways(), [&](const RunJob& job, int, GatewaySession&) {
-    TelemetryWindowInput squatter = PresetWindow("SR1", 1);
-    squatter.gateway_id = GrowthGatewayId(job.job_id);
-    EXPECT_TRUE(core().telemetry().IngestWindow(squatter).ok());
+  // While the second tuned behaviour runs, another writer ends the job in the store: the iteration's
+  // transaction stores its version and growth row, then fails on the job's progress (a finished job
+  // no longer changes), and must take the version and the row back with it.
+  std::string job_id;
+  SimulatedSpheroGateway gateway(core(), [&](const RunJob& job, int run, GatewaySession&) {
+    if (run == 2) {
+      JobUpdate ended;
+      ended.state = "failed";
+      ended.message = "ended by another writer";
+      EXPECT_TRUE(store().UpdateJob(job.job_id, ended).ok());
+    }
     return true;
   });
   Result<JobRecord> started = core().jobs().StartGrowth(kSphero, Request());
   ASSERT_TRUE(started.ok()) << started.status().message();
   const JobRecord done = WaitUntilFinal(started->id);
   EXPECT_EQ(done.state, "failed");
-  EXPECT_THAT(done.message, HasSubstr("sequence 1"));
-  EXPECT_EQ(Versions(), 1u);
-  EXPECT_EQ(GrowthRows(), 0u);
-  EXPECT_EQ(Windows(), 6 + 1);  // the squatter's
-  EXPECT_EQ(Behaviours(), 12u);
+  EXPECT_EQ(done.message, "ended by another writer");
+  EXPECT_EQ(Versions(), 2u);  // the initial library and iteration 1
+  EXPECT_EQ(GrowthRows(), 1u);
+  EXPECT_EQ(**store().ActiveVersion(kSphero), 2);
+  // The run's behaviour and window were stored as they came (acknowledged data stays).
+  EXPECT_EQ(Windows(), 6 + 2);
+  EXPECT_EQ(Behaviours(), 14u);
+}
+
+TEST_F(GrowthTest, GrowthCanDrawItsOwnRandomBehavioursOnAnEmptyPlatform) {
+  PlatformDescription fresh = SpheroPlatform();
+  fresh.name = "fresh";
+  ASSERT_TRUE(core().platforms().CreatePlatform(fresh).ok());
+  std::vector<RunJob> runs;
+  std::mutex runs_mutex;
+  Result<std::shared_ptr<GatewaySession>> session = core().gateways().Register({"fresh-gw", "fresh", 3, 200, 200});
+  ASSERT_TRUE(session.ok());
+  std::atomic<bool> stop{false};
+  std::thread gateway([&] {
+    for (int run = 1; !stop; ) {
+      std::optional<RunJob> job = NextRunJob(**session, 20ms);
+      if (!job) continue;
+      TelemetryWindowInput window;
+      window.gateway_id = "fresh-gw";
+      window.sequence = run++;
+      window.platform = "fresh";
+      window.behaviour_id = job->behaviour_id;
+      window.frames = RecordSphero(job->params, job->ticks, job->seed).frames;
+      EXPECT_TRUE(core().telemetry().IngestWindow(window).ok());
+      {
+        std::lock_guard lock(runs_mutex);
+        runs.push_back(*job);
+      }
+      EXPECT_TRUE((*session)->CompleteRun(job->run_id, std::move(window.frames)).ok());
+    }
+  });
+  GrowthRequest request = Request();
+  request.initial_random_behaviours = 3;
+  request.seed = 9;
+  Result<JobRecord> started = core().jobs().StartGrowth("fresh", request);
+  ASSERT_TRUE(started.ok()) << started.status().message();
+  const JobRecord done = WaitUntilFinal(started->id);
+  stop = true;
+  gateway.join();
+  EXPECT_EQ(done.state, "succeeded") << done.message;
+  EXPECT_THAT(done.message, HasSubstr("balanced after 3 iterations"));
+
+  std::lock_guard lock(runs_mutex);
+  ASSERT_EQ(runs.size(), 6u);  // three drawn, then three tuned
+  for (size_t i = 0; i < runs.size(); ++i) {
+    Result<BehaviourRecord> b = store().GetBehaviour(runs[i].behaviour_id);
+    ASSERT_TRUE(b.ok());
+    EXPECT_EQ(b->origin, i < 3 ? "sampled" : "tuned") << i;
+    EXPECT_EQ(b->label, i < 3 ? "random" : "collective") << i;
+    EXPECT_EQ(b->params.values, runs[i].params.values);
+    EXPECT_TRUE(Validate(fresh, b->params).ok());
+    EXPECT_EQ(b->window_count, 1);
+  }
+  EXPECT_NE(runs[0].params.values, runs[1].params.values);
+  Result<PlatformInfo> info = core().platforms().GetPlatform("fresh");
+  EXPECT_EQ(info->behaviours.random, 3);
+  EXPECT_EQ(info->behaviours.collective, 3);
+  EXPECT_EQ(info->window_count, 6);
+  const std::vector<LibraryVersionInfo> versions = *core().libraries().ListLibraryVersions("fresh");
+  ASSERT_EQ(versions.size(), 4u);
+  EXPECT_EQ(versions.front().record.window_count, 3);
+  EXPECT_EQ(versions.back().record.window_count, 6);
+  EXPECT_EQ(versions.back().record.random_count, 3);
+  EXPECT_EQ(versions.back().record.collective_count, 3);
 }
 
 TEST_F(GrowthTest, ShutdownCancelsARunningJob) {
-  SimulatedSpheroGateway gateway(core().gateways(), [](const RunJob&, int, GatewaySession&) { return false; });
+  SimulatedSpheroGateway gateway(core(), [](const RunJob&, int, GatewaySession&) { return false; });
   Result<JobRecord> started = core().jobs().StartGrowth(kSphero, Request());
   ASSERT_TRUE(started.ok()) << started.status().message();
   while (gateway.runs() < 1) std::this_thread::sleep_for(1ms);

@@ -3,10 +3,10 @@
 namespace comot {
 
 Result<std::shared_ptr<const TransferLibrary>> LibraryCache::Get(std::string_view platform, int version) {
-  std::pair<std::string, int> key{std::string(platform), version};
+  Key key{std::string(platform), version};
   {
     std::lock_guard lock(mutex_);
-    if (auto it = libraries_.find(key); it != libraries_.end()) return it->second;
+    if (std::shared_ptr<const TransferLibrary> cached = FindLocked(key)) return cached;
   }
   // Read and parse outside the lock so a slow parse does not hold up tunes of cached versions.
   Result<LibraryVersionRecord> record = store_.GetLibraryVersion(platform, version);
@@ -18,7 +18,21 @@ Result<std::shared_ptr<const TransferLibrary>> LibraryCache::Get(std::string_vie
   }
   auto parsed = std::make_shared<const TransferLibrary>(std::move(*library));
   std::lock_guard lock(mutex_);
-  return libraries_.try_emplace(std::move(key), std::move(parsed)).first->second;
+  if (std::shared_ptr<const TransferLibrary> cached = FindLocked(key)) return cached;  // parsed meanwhile
+  recency_.emplace_front(key, parsed);
+  entries_.emplace(std::move(key), recency_.begin());
+  while (recency_.size() > capacity_) {
+    entries_.erase(recency_.back().first);
+    recency_.pop_back();
+  }
+  return parsed;
+}
+
+std::shared_ptr<const TransferLibrary> LibraryCache::FindLocked(const Key& key) {
+  auto it = entries_.find(key);
+  if (it == entries_.end()) return nullptr;
+  recency_.splice(recency_.begin(), recency_, it->second);
+  return it->second->second;
 }
 
 }  // namespace comot

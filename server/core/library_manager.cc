@@ -22,7 +22,8 @@ Result<LibraryVersionInfo> LibraryManager::RebuildLibrary(std::string_view platf
   if (!library.ok()) return WithContext("building the library: ", library.status());
   return AddVersion(VersionRecordOf(*library, "rebuild", std::nullopt,
                                     "rebuilt from " + std::to_string(stored->data.behaviours.size()) + " behaviours, " +
-                                        std::to_string(stored->windows) + " windows"),
+                                        std::to_string(stored->windows) + " windows",
+                                    stored->windows),
                     activate);
 }
 
@@ -81,7 +82,7 @@ Result<LibraryVersionInfo> LibraryManager::ImportLibrary(std::string_view platfo
                                    std::string(platform) + "'");
   }
   COMOT_RETURN_IF_ERROR(WithContext("library_json: ", CheckLibraryFitsServer(*library, artefacts_)));
-  return AddVersion(VersionRecordOf(*library, "import", std::nullopt, "imported"), activate);
+  return AddVersion(VersionRecordOf(*library, "import", std::nullopt, "imported", 0), activate);
 }
 
 Result<std::vector<GrowthRecord>> LibraryManager::GrowthHistory(std::string_view platform) {

@@ -1,5 +1,6 @@
 #include "server/core/library_tuner.h"
 
+#include "engine/common/rng.h"
 #include "engine/platform/trajectory_features.h"
 #include "engine/transfer/robot_recognition.h"
 #include "engine/transfer/robot_tuning.h"
@@ -17,6 +18,8 @@ Result<TuneOutcome> LibraryTuner::Tune(const TuneRequest& request) {
     return Status::InvalidArgument("budget must be within [1, " + std::to_string(kMaxTuneBudget) + "], got " +
                                    std::to_string(request.budget));
   }
+  Result<TunerKind> kind = ParseTunerName(request.tuner);
+  if (!kind.ok()) return WithContext("tuner: ", kind.status());
   if (!request.recent_frames.empty()) {
     COMOT_RETURN_IF_ERROR(ValidateFrames(request.recent_frames, *platform, "recent_frames"));
   }
@@ -25,12 +28,19 @@ Result<TuneOutcome> LibraryTuner::Tune(const TuneRequest& request) {
   Result<std::shared_ptr<const TransferLibrary>> library = cache_.Get(request.platform, *version);
   if (!library.ok()) return library.status();
 
-  ComotTuner tuner(artefacts_.policy);
+  TuneOutcome outcome;
+  if (!request.recent_frames.empty()) {
+    const std::vector<double> rows = TrajectoryFeatures(Trajectory{request.recent_frames}, request.current_params);
+    outcome.recent_structured_fraction = RobotStructuredFraction(rows, artefacts_.knowledge_base, library->get());
+  }
+  // A stream of its own for a baseline's draws, apart from the boid swarm's placement.
+  const std::unique_ptr<Tuner> tuner = MakeTuner(*kind, artefacts_.policy, Rng::Derive(request.seed, 1).Next(),
+                                                 outcome.recent_structured_fraction);
   BoidSpaceTuning spec;
   spec.budget = request.budget;
-  const RobotTuning tuned = TuneRobot(library->get(), *platform, request.current_params, tuner,
+  const RobotTuning tuned = TuneRobot(library->get(), *platform, request.current_params, *tuner,
                                       artefacts_.knowledge_base, spec, request.seed);
-  TuneOutcome outcome;
+  outcome.tuner = tuner->name();
   outcome.robot_params = tuned.robot_chosen;
   outcome.boid_params = tuned.boid_chosen;
   outcome.boid_start_params = tuned.boid_start;
@@ -38,10 +48,6 @@ Result<TuneOutcome> LibraryTuner::Tune(const TuneRequest& request) {
   outcome.steps = static_cast<int>(tuned.boid_trace.size());
   outcome.library_version = *version;
   outcome.seconds = tuned.seconds;
-  if (!request.recent_frames.empty()) {
-    const std::vector<double> rows = TrajectoryFeatures(Trajectory{request.recent_frames}, request.current_params);
-    outcome.recent_structured_fraction = RobotStructuredFraction(rows, artefacts_.knowledge_base, library->get());
-  }
   observer_.OnTune(outcome.seconds, outcome.steps);
   return outcome;
 }

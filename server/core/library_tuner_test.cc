@@ -1,5 +1,5 @@
-// LibraryTuner: no tuning without a library, bounded deterministic results through one, input
-// checks, and many concurrent callers.
+// LibraryTuner: no tuning without a library, bounded deterministic results through one, the
+// baselines, recent frames as CoMoT's first observation, input checks, and many concurrent callers.
 #include "server/core/library_tuner.h"
 
 #include <gmock/gmock.h>
@@ -8,6 +8,8 @@
 #include <atomic>
 #include <thread>
 
+#include "engine/tuning/comot_policy.h"
+#include "engine/tuning/tuning_environment.h"
 #include "server/core/core_test_support.h"
 
 namespace comot {
@@ -52,6 +54,10 @@ TEST_F(TuningTest, TuningNeedsALibrary) {
   const Status s = core().tuning().Tune(Request()).status();
   EXPECT_EQ(s.code(), Status::Code::kFailedPrecondition);
   EXPECT_THAT(s.message(), HasSubstr("platform spherobolt has no library yet"));
+  // A bad argument is one whatever the platform's state.
+  TuneRequest unknown_tuner = Request();
+  unknown_tuner.tuner = "annealing";
+  EXPECT_EQ(core().tuning().Tune(unknown_tuner).status().code(), Status::Code::kInvalidArgument);
 }
 
 TEST_F(TuningTest, ATunedConfigurationIsWithinTheRobotsBoundsAndRepeatable) {
@@ -62,8 +68,9 @@ TEST_F(TuningTest, ATunedConfigurationIsWithinTheRobotsBoundsAndRepeatable) {
   EXPECT_TRUE(Validate(BoidPlatform(), tuned->boid_params).ok());
   EXPECT_TRUE(Validate(BoidPlatform(), tuned->boid_start_params).ok());
   EXPECT_NE(tuned->robot_params, Behaviour(kSphero, "SR1").params);
-  EXPECT_EQ(tuned->steps, kMaxTuneBudget);
-  ASSERT_EQ(tuned->reward_trace.size(), static_cast<size_t>(kMaxTuneBudget));
+  EXPECT_EQ(tuned->tuner, "comot");
+  EXPECT_EQ(tuned->steps, kDefaultTuneBudget);
+  ASSERT_EQ(tuned->reward_trace.size(), static_cast<size_t>(kDefaultTuneBudget));
   for (double r : tuned->reward_trace) {
     EXPECT_GE(r, -5.0);
     EXPECT_LE(r, 5.0);
@@ -81,18 +88,73 @@ TEST_F(TuningTest, ATunedConfigurationIsWithinTheRobotsBoundsAndRepeatable) {
   short_budget.library_version = 1;
   EXPECT_EQ(core().tuning().Tune(short_budget)->steps, 3);
   EXPECT_EQ(observer_.tunes, 3);
-  EXPECT_EQ(observer_.steps, 2 * kMaxTuneBudget + 3);
+  EXPECT_EQ(observer_.steps, 2 * kDefaultTuneBudget + 3);
+
+  TuneRequest longest = Request();
+  longest.budget = kMaxTuneBudget;
+  EXPECT_EQ(core().tuning().Tune(longest)->steps, kMaxTuneBudget);
 }
 
-TEST_F(TuningTest, RecentFramesAreJudgedThroughTheLibrary) {
+TEST_F(TuningTest, TheBaselinesRunOnTheSameSwarmAndFollowTheSeed) {
   BuildLibrary();
-  TuneRequest request = Request("SC2");
-  request.recent_frames = RecordSphero(request.current_params, kTestTicks, 5).frames;
-  Result<TuneOutcome> tuned = core().tuning().Tune(request);
+  const Result<TuneOutcome> comot = core().tuning().Tune(Request());
+  ASSERT_TRUE(comot.ok()) << comot.status().message();
+  std::vector<double> first_rewards;
+  for (const char* name : {"random_search", "hill_climb"}) {
+    TuneRequest request = Request();
+    request.tuner = name;
+    Result<TuneOutcome> tuned = core().tuning().Tune(request);
+    ASSERT_TRUE(tuned.ok()) << name << ": " << tuned.status().message();
+    EXPECT_EQ(tuned->tuner, name);
+    EXPECT_EQ(tuned->steps, kDefaultTuneBudget) << name;
+    EXPECT_TRUE(Validate(SpheroPlatform(), tuned->robot_params).ok()) << name;
+    EXPECT_EQ(tuned->boid_start_params, comot->boid_start_params) << name;
+    EXPECT_NE(tuned->reward_trace, comot->reward_trace) << name;
+    EXPECT_EQ(core().tuning().Tune(request)->reward_trace, tuned->reward_trace) << name;
+    request.seed += 1;
+    EXPECT_NE(core().tuning().Tune(request)->reward_trace, tuned->reward_trace) << name;
+    first_rewards.push_back(tuned->reward_trace.front());
+  }
+  // Both baselines spend their first window on the start configuration, on the swarm the seed placed.
+  EXPECT_EQ(first_rewards[0], first_rewards[1]);
+}
+
+TEST_F(TuningTest, RecentFramesJudgedThroughTheLibraryAreCoMoTsFirstObservation) {
+  BuildLibrary();
+  TuneRequest blind = Request("SC2");
+  blind.budget = 1;  // the one step is the configuration chosen
+  TuneRequest seeded = blind;
+  seeded.recent_frames = RecordSphero(seeded.current_params, kTestTicks, 5).frames;
+  Result<TuneOutcome> tuned = core().tuning().Tune(seeded);
   ASSERT_TRUE(tuned.ok()) << tuned.status().message();
   ASSERT_TRUE(tuned->recent_structured_fraction.has_value());
-  EXPECT_GE(*tuned->recent_structured_fraction, 0.0);
-  EXPECT_LE(*tuned->recent_structured_fraction, 1.0);
+  const double f = *tuned->recent_structured_fraction;
+  ASSERT_GT(f, 0.0);  // the collective SC2 looks structured, so f differs from "nothing observed"
+  EXPECT_LE(f, 1.0);
+
+  const ComotPolicy& policy = BundledArtefacts().policy;
+  const PlatformDescription boids = BoidPlatform();
+  const SwarmParams start = tuned->boid_start_params;
+  const SwarmParams omega = ActionScale(boids, policy.omega_fraction());
+  EXPECT_EQ(tuned->boid_params, ApplyPerturbation(boids, start, policy.Act(start, f), omega));
+  Result<TuneOutcome> again = core().tuning().Tune(seeded);
+  EXPECT_EQ(again->boid_params, tuned->boid_params);
+  EXPECT_EQ(again->robot_params, tuned->robot_params);
+  EXPECT_EQ(again->reward_trace, tuned->reward_trace);
+
+  Result<TuneOutcome> without = core().tuning().Tune(blind);
+  ASSERT_TRUE(without.ok()) << without.status().message();
+  EXPECT_FALSE(without->recent_structured_fraction.has_value());
+  EXPECT_EQ(without->boid_start_params, start);
+  EXPECT_EQ(without->boid_params, ApplyPerturbation(boids, start, policy.Act(start, 0.0), omega));
+  EXPECT_NE(without->boid_params, tuned->boid_params);
+
+  // The baselines do not observe: the frames change nothing for them but the report.
+  seeded.tuner = blind.tuner = "hill_climb";
+  seeded.budget = blind.budget = 3;
+  Result<TuneOutcome> climbed = core().tuning().Tune(seeded);
+  EXPECT_EQ(climbed->recent_structured_fraction, f);
+  EXPECT_EQ(climbed->robot_params, core().tuning().Tune(blind)->robot_params);
 }
 
 TEST_F(TuningTest, BadRequestsNameTheField) {
@@ -103,8 +165,13 @@ TEST_F(TuningTest, BadRequestsNameTheField) {
   for (int budget : {0, kMaxTuneBudget + 1}) {
     TuneRequest r = Request();
     r.budget = budget;
-    EXPECT_THAT(core().tuning().Tune(r).status().message(), HasSubstr("budget must be within [1, 10]"));
+    EXPECT_THAT(core().tuning().Tune(r).status().message(), HasSubstr("budget must be within [1, 100]"));
   }
+  TuneRequest tuner = Request();
+  tuner.tuner = "annealing";
+  const Status unknown = core().tuning().Tune(tuner).status();
+  EXPECT_EQ(unknown.code(), Status::Code::kInvalidArgument);
+  EXPECT_THAT(unknown.message(), HasSubstr("tuner: 'annealing' is not one of comot, random_search, hill_climb"));
   TuneRequest frames = Request();
   frames.recent_frames = RecordSphero(frames.current_params, 5, 1).frames;
   frames.recent_frames[2].swarm.Resize(1);

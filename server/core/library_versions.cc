@@ -5,7 +5,7 @@
 namespace comot {
 
 LibraryVersionRecord VersionRecordOf(const TransferLibrary& library, std::string origin,
-                                     std::optional<std::string> job_id, std::string note) {
+                                     std::optional<std::string> job_id, std::string note, std::int64_t window_count) {
   LibraryVersionRecord record;
   record.platform = library.platform;
   record.library_json = library.ToJson();
@@ -13,8 +13,15 @@ LibraryVersionRecord VersionRecordOf(const TransferLibrary& library, std::string
   record.view = std::string(ViewName(library.options.view));
   record.selection = std::string(SelectionName(library.options.transfer.selection));
   record.source_statistics_id = library.source_statistics_id;
+  record.balance = std::string(BalanceName(library.options.balance));
+  record.source_structured_share = library.source_structured_share;
   record.random_count = library.random_behaviours;
   record.collective_count = library.collective_behaviours;
+  record.window_count = window_count;
+  record.build_seconds = library.metrics.build_seconds;
+  record.robot_rows = static_cast<std::int64_t>(library.metrics.robot_rows);
+  record.mean_parameter_kld = library.metrics.mean_config_kld;
+  record.mean_feature_kld = library.metrics.mean_feature_kld;
   record.origin = std::move(origin);
   record.job_id = std::move(job_id);
   record.note = std::move(note);

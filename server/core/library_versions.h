@@ -4,6 +4,7 @@
 // knowledge base can read — before it may be stored, or tuning through it would be meaningless.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 
@@ -14,8 +15,10 @@
 
 namespace comot {
 
+// `window_count`: the telemetry windows of this server the library was built from (0 for an import,
+// built elsewhere).
 LibraryVersionRecord VersionRecordOf(const TransferLibrary& library, std::string origin,
-                                     std::optional<std::string> job_id, std::string note);
+                                     std::optional<std::string> job_id, std::string note, std::int64_t window_count);
 
 // INVALID_ARGUMENT ("options.view: …") for options whose libraries could not feed the server's
 // knowledge base; checked before any build time is spent.

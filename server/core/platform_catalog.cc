@@ -66,16 +66,8 @@ Result<PlatformInfo> PlatformCatalog::GetPlatform(std::string_view name) {
   return InfoOf(*record);
 }
 
-Result<std::vector<BehaviourInfo>> PlatformCatalog::ListBehaviours(std::string_view platform) {
-  Result<std::vector<BehaviourRecord>> behaviours = store_.ListBehaviours(platform);
-  if (!behaviours.ok()) return behaviours.status();
-  std::vector<BehaviourInfo> out;
-  for (BehaviourRecord& behaviour : *behaviours) {
-    Result<std::int64_t> windows = store_.CountWindows(platform, behaviour.id);
-    if (!windows.ok()) return windows.status();
-    out.push_back({std::move(behaviour), *windows});
-  }
-  return out;
+Result<std::vector<BehaviourRecord>> PlatformCatalog::ListBehaviours(std::string_view platform) {
+  return store_.ListBehaviours(platform);
 }
 
 Result<PlatformDescription> PlatformCatalog::Description(std::string_view name) {
@@ -103,12 +95,8 @@ Result<PlatformInfo> PlatformCatalog::InfoOf(const PlatformRecord& record) {
   Result<std::optional<int>> active = store_.ActiveVersion(record.name);
   if (!active.ok()) return active.status();
   info.active_version = *active;
-  Result<std::vector<BehaviourRecord>> behaviours = store_.ListBehaviours(record.name);
-  if (!behaviours.ok()) return behaviours.status();
-  for (const BehaviourRecord& b : *behaviours) info.behaviours.Count(b.label);
-  Result<std::int64_t> windows = store_.CountWindows(record.name);
-  if (!windows.ok()) return windows.status();
-  info.window_count = *windows;
+  info.behaviours = record.behaviours;
+  info.window_count = record.window_count;
   return info;
 }
 

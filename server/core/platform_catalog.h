@@ -22,27 +22,12 @@
 
 namespace comot {
 
-struct BehaviourCounts {
-  int random = 0;
-  int collective = 0;
-  int unlabelled = 0;
-
-  void Count(std::string_view label) {
-    ++(label == "random" ? random : label == "collective" ? collective : unlabelled);
-  }
-};
-
 struct PlatformInfo {
   PlatformDescription description;
   std::optional<int> active_version;  // none until a library has been activated
   BehaviourCounts behaviours;
   std::int64_t window_count = 0;
   std::int64_t created_at_ms = 0;
-};
-
-struct BehaviourInfo {
-  BehaviourRecord behaviour;
-  std::int64_t window_count = 0;
 };
 
 class PlatformCatalog {
@@ -58,7 +43,7 @@ class PlatformCatalog {
   Result<PlatformInfo> CreatePlatform(const PlatformDescription& description);
   Result<std::vector<PlatformInfo>> ListPlatforms();                             // by name
   Result<PlatformInfo> GetPlatform(std::string_view name);                       // NOT_FOUND
-  Result<std::vector<BehaviourInfo>> ListBehaviours(std::string_view platform);  // by id
+  Result<std::vector<BehaviourRecord>> ListBehaviours(std::string_view platform);  // by id
 
   // The platform's description; NOT_FOUND for an unknown platform.
   Result<PlatformDescription> Description(std::string_view name);

@@ -80,10 +80,10 @@ TEST_F(CoreTest, APlatformCountsItsWindowsAndBehaviours) {
   Result<PlatformInfo> sphero = core().platforms().GetPlatform(kSphero);
   ASSERT_TRUE(sphero.ok());
   EXPECT_EQ(sphero->window_count, 6);
-  Result<std::vector<BehaviourInfo>> behaviours = core().platforms().ListBehaviours(kSphero);
+  Result<std::vector<BehaviourRecord>> behaviours = core().platforms().ListBehaviours(kSphero);
   ASSERT_TRUE(behaviours.ok());
-  for (const BehaviourInfo& b : *behaviours) {
-    EXPECT_EQ(b.window_count, b.behaviour.label == "random" ? 1 : 0) << b.behaviour.name;
+  for (const BehaviourRecord& b : *behaviours) {
+    EXPECT_EQ(b.window_count, b.label == "random" ? 1 : 0) << b.name;
   }
   EXPECT_EQ(core().platforms().GetPlatform("nowhere").status().code(), Status::Code::kNotFound);
   EXPECT_EQ(core().platforms().ListBehaviours("nowhere").status().code(), Status::Code::kNotFound);

@@ -140,6 +140,57 @@ TEST(ComotTuner, TunedRandomStartSwarmsWhereTheUntunedStartDoesNot) {
   EXPECT_EQ(checked, 3);
 }
 
+TEST(ComotTuner, AnObservedStartFractionIsTheFirstObservation) {
+  const PlatformDescription boids = BoidPlatform();
+  const ComotPolicy& policy = BundledPolicy();
+  const SwarmParams omega = ActionScale(boids, policy.omega_fraction());
+  Rng rng(11);
+  const SwarmParams start = SampleUniform(boids, rng);
+  // A scripted swarm whose every window is half structured: the runs differ only in the first observation.
+  const ConfigurationEvaluator half = [](const SwarmParams&) { return 0.5; };
+  const double observed = 0.9;
+  const TuneResult seeded = ComotTuner(policy, observed).Tune(start, boids, 2, half);
+  const TuneResult blind = ComotTuner(policy).Tune(start, boids, 2, half);
+  ASSERT_EQ(seeded.trace.size(), 2u);
+  ASSERT_EQ(blind.trace.size(), 2u);
+  EXPECT_EQ(seeded.trace[0].params, ApplyPerturbation(boids, start, policy.Act(start, observed), omega));
+  EXPECT_EQ(blind.trace[0].params, ApplyPerturbation(boids, start, policy.Act(start, 0.0), omega));
+  EXPECT_NE(seeded.trace[0].params, blind.trace[0].params);
+  // After the first step the tuner acts on the windows it evaluated itself.
+  const SwarmParams first = seeded.trace[0].params;
+  EXPECT_EQ(seeded.trace[1].params, ApplyPerturbation(boids, first, policy.Act(first, 0.5), omega));
+}
+
+TEST(MakeTuner, EachNameMakesThatTunerAndOtherNamesAreRefused) {
+  for (std::string_view name : kTunerNames) {
+    const Result<TunerKind> kind = ParseTunerName(name);
+    ASSERT_TRUE(kind.ok()) << name;
+    EXPECT_EQ(MakeTuner(*kind, BundledPolicy(), 1)->name(), name);
+  }
+  for (std::string_view name : {"annealing", "", "COMOT"}) {
+    const Status refused = ParseTunerName(name).status();
+    EXPECT_EQ(refused.code(), Status::Code::kInvalidArgument) << name;
+    EXPECT_THAT(refused.message(), HasSubstr("is not one of comot, random_search, hill_climb"));
+  }
+}
+
+TEST(MakeTuner, BaselinesFollowTheirSeed) {
+  const PlatformDescription boids = BoidPlatform();
+  Rng rng(5);
+  const SwarmParams start = SampleUniform(boids, rng);
+  const ConfigurationEvaluator by_wa = [](const SwarmParams& p) { return p[Param::kWa]; };
+  for (TunerKind kind : {TunerKind::kRandomSearch, TunerKind::kHillClimb}) {
+    const auto trace = [&](uint64_t seed) {
+      const TuneResult result = MakeTuner(kind, BundledPolicy(), seed)->Tune(start, boids, 4, by_wa);
+      std::vector<SwarmParams> params;
+      for (const TuneStep& s : result.trace) params.push_back(s.params);
+      return params;
+    };
+    EXPECT_EQ(trace(4), trace(4)) << kTunerNames[static_cast<size_t>(kind)];
+    EXPECT_NE(trace(4), trace(5)) << kTunerNames[static_cast<size_t>(kind)];
+  }
+}
+
 TEST(Reward, CannotBeGamedByMeasuringARandomSwarmWithLargerRadii) {
   // Random swarms: uniform positions and headings. Larger radii give every agent more neighbours
   // and longer vectors, but no alignment, so the knowledge base must still call them unstructured:
