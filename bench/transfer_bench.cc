@@ -70,10 +70,7 @@ int main(int argc, char** argv) {
     sphero.Reset(++run_seed);
     return sphero.Run(p, ticks);
   };
-  std::vector<Preset> presets;
-  for (const Preset& p : *ParsePresets(embedded::PresetsJson())) {
-    if (p.platform == "spherobolt") presets.push_back(p);
-  }
+  const std::vector<Preset> presets = PresetsOf(*ParsePresets(embedded::PresetsJson()), "spherobolt");
   Result<RobotDataset> robot = RecordPresets(presets, run, 120);
   if (!robot.ok()) return Fail(robot.status());
 

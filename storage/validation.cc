@@ -4,10 +4,11 @@
 #include <cmath>
 #include <string>
 
+#include "engine/platform/platform_description.h"
+
 namespace comot {
 namespace {
 
-constexpr std::size_t kMaxPlatformNameLength = 64;
 constexpr std::size_t kMaxIdentifierLength = 128;
 constexpr std::size_t kMaxNameLength = 256;
 
@@ -15,15 +16,7 @@ std::string Quoted(std::string_view value) { return "'" + std::string(value) + "
 
 }  // namespace
 
-Status ValidatePlatformName(std::string_view name) {
-  const bool well_formed = !name.empty() && name.size() <= kMaxPlatformNameLength &&
-                           std::all_of(name.begin(), name.end(), [](char c) {
-                             return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
-                           });
-  if (well_formed) return Status::Ok();
-  return Status::InvalidArgument("platform name " + Quoted(name) +
-                                 " must be 1-64 characters of a-z, 0-9, '_' and '-'");
-}
+Status ValidatePlatformName(std::string_view name) { return ValidatePlatformName("platform name", name); }
 
 Status ValidateIdentifier(std::string_view field, std::string_view value) {
   const bool well_formed = !value.empty() && value.size() <= kMaxIdentifierLength &&

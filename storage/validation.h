@@ -11,7 +11,8 @@
 
 namespace comot {
 
-// [a-z0-9_-]{1,64}: safe in URLs, file names and metric values without escaping.
+// A platform name in a store request, by the engine's one rule for them (ValidatePlatformName(field,
+// name) in engine/platform/platform_description.h); the message calls it the "platform name".
 Status ValidatePlatformName(std::string_view name);
 
 // 1–128 printable ASCII characters without spaces (gateway ids, job ids).

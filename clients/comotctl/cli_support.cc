@@ -87,8 +87,8 @@ SwarmParams ResolveParams(const std::string& platform, const std::string& preset
     const Preset* found = FindPreset(BundledPresets(), platform, preset);
     if (!found) {
       std::string names;
-      for (const Preset& p : BundledPresets()) {
-        if (p.platform == platform) names += (names.empty() ? "" : ", ") + p.name;
+      for (const Preset& p : PresetsOf(BundledPresets(), platform)) {
+        names += (names.empty() ? "" : ", ") + p.name;
       }
       throw CommandError("unknown " + platform + " preset '" + preset + "' (known: " + names + ")", 2);
     }

@@ -33,11 +33,7 @@ std::unique_ptr<SwarmPlatform> MakePlatform(const std::string& name) {
 }
 
 std::vector<Preset> PlatformPresets(const PlatformDescription& platform, const std::string& intent) {
-  std::vector<Preset> out;
-  for (const Preset& p : BundledPresets()) {
-    if (p.platform == platform.name && (intent.empty() || p.intent == intent)) out.push_back(p);
-  }
-  return out;
+  return PresetsOf(BundledPresets(), platform.name, intent);
 }
 
 int TicksFor(const PlatformDescription& platform, double seconds) {

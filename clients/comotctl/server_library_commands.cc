@@ -15,6 +15,27 @@ void AddPlatformOption(CLI::App* command, std::string& platform) {
   command->add_option("--platform", platform, "Platform name, e.g. pioneer3dx")->required();
 }
 
+// One version of a platform's library; 0 is the active one.
+struct VersionChoice {
+  std::string platform;
+  int64_t version = 0;
+};
+
+// --platform and an optional --version.
+void AddVersionChoice(CLI::App* command, VersionChoice& choice) {
+  AddPlatformOption(command, choice.platform);
+  command->add_option("--version", choice.version, "Library version (default: the active one)")
+      ->check(CLI::PositiveNumber);
+}
+
+// The get, set-active and export requests name these fields alike; version 0 stays unset, which the
+// server reads as the active one.
+template <typename Request>
+void SetVersionChoice(const VersionChoice& choice, Request& request) {
+  request.set_platform(choice.platform);
+  if (choice.version > 0) request.set_version(choice.version);
+}
+
 // How a version is built; empty flags leave the choice to the server (its defaults are robust,
 // recognition, same_name, class_balanced).
 struct BuildFlags {
@@ -108,18 +129,12 @@ void AddVersionsCommand(CLI::App* library, const SessionPtr& session) {
 }
 
 void AddShowCommand(CLI::App* library, const SessionPtr& session) {
-  struct ShowOptions {
-    std::string platform;
-    int64_t version = 0;
-  };
-  auto o = std::make_shared<ShowOptions>();
+  auto o = std::make_shared<VersionChoice>();
   CLI::App* show = library->add_subcommand("show", "One version with its mappings (the active one by default)");
-  AddPlatformOption(show, o->platform);
-  show->add_option("--version", o->version, "Library version (default: the active one)")->check(CLI::PositiveNumber);
+  AddVersionChoice(show, *o);
   show->callback([session, o] {
     v1::GetLibraryVersionRequest request;
-    request.set_platform(o->platform);
-    if (o->version > 0) request.set_version(o->version);
+    SetVersionChoice(*o, request);
     CallAndPrint(*session, &Stub::GetLibraryVersion, request, VersionDetails);
   });
 }
@@ -158,10 +173,10 @@ void AddGrowCommand(CLI::App* library, const SessionPtr& session) {
   CLI::App* grow = library->add_subcommand(
       "grow", "Start iterative growth as a background job (needs a connected gateway of the platform)");
   AddPlatformOption(grow, o->platform);
-  grow->add_option("--initial-random", o->initial_random, "Random behaviours to start from (server default 10)");
+  grow->add_option("--initial-random", o->initial_random, "Random behaviours to draw within the bounds and run before growing, besides the stored ones (default 0)");
   grow->add_option("--max-steps", o->max_steps, "Stop after this many growth steps (server default 50)");
   grow->add_option("--tune-budget", o->tune_budget, "Tuning budget per step, in boid windows (server default 10)");
-  grow->add_option("--run-seconds", o->run_seconds, "Robot seconds per tuned behaviour (server default 60)")
+  grow->add_option("--run-seconds", o->run_seconds, "Robot seconds per behaviour run, drawn or tuned (server default 60)")
       ->check(CLI::NonNegativeNumber);
   grow->add_option("--seed", o->seed, "Seed of the random behaviours and of tuning");
   AddBuildFlags(grow, o->build);
@@ -182,18 +197,13 @@ void AddGrowCommand(CLI::App* library, const SessionPtr& session) {
 }
 
 void AddRollbackCommand(CLI::App* library, const SessionPtr& session) {
-  struct RollbackOptions {
-    std::string platform;
-    int64_t version = 0;
-  };
-  auto o = std::make_shared<RollbackOptions>();
+  auto o = std::make_shared<VersionChoice>();
   CLI::App* rollback = library->add_subcommand("rollback", "Make an existing version the active one (back or forward)");
   AddPlatformOption(rollback, o->platform);
   rollback->add_option("version", o->version, "The version to activate")->required()->check(CLI::PositiveNumber);
   rollback->callback([session, o] {
     v1::SetActiveVersionRequest request;
-    request.set_platform(o->platform);
-    request.set_version(o->version);
+    SetVersionChoice(*o, request);
     CallAndPrint(*session, &Stub::SetActiveVersion, request, [](const v1::SetActiveVersionResponse& r) {
       return r.active().platform() + ": active library version " + std::to_string(r.active().version()) + " (was " +
              (r.has_previous_version() ? std::to_string(r.previous_version()) : "none") + ")\n";
@@ -203,18 +213,16 @@ void AddRollbackCommand(CLI::App* library, const SessionPtr& session) {
 
 void AddExportCommand(CLI::App* library, const SessionPtr& session) {
   struct ExportOptions {
-    std::string platform, out;
-    int64_t version = 0;
+    VersionChoice which;
+    std::string out;
   };
   auto o = std::make_shared<ExportOptions>();
   CLI::App* exported = library->add_subcommand("export", "Write a version as a self-contained JSON document (for import)");
-  AddPlatformOption(exported, o->platform);
-  exported->add_option("--version", o->version, "Library version (default: the active one)")->check(CLI::PositiveNumber);
+  AddVersionChoice(exported, o->which);
   exported->add_option("--out", o->out, "File to write")->required();
   exported->callback([session, o] {
     v1::ExportLibraryRequest request;
-    request.set_platform(o->platform);
-    if (o->version > 0) request.set_version(o->version);
+    SetVersionChoice(o->which, request);
     v1::ExportLibraryResponse response = Call(*session, &Stub::ExportLibrary, request);
     WriteFile(o->out, response.library_json());
     const size_t bytes = response.library_json().size();

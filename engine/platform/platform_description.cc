@@ -5,6 +5,24 @@
 #include <sstream>
 
 namespace comot {
+namespace {
+
+constexpr size_t kMaxPlatformNameLength = 64;
+
+bool IsPlatformNameCharacter(char c) {
+  return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
+}
+
+}  // namespace
+
+Status ValidatePlatformName(std::string_view field, std::string_view name) {
+  if (!name.empty() && name.size() <= kMaxPlatformNameLength &&
+      std::all_of(name.begin(), name.end(), IsPlatformNameCharacter)) {
+    return Status::Ok();
+  }
+  return Status::InvalidArgument(std::string(field) + " '" + std::string(name) +
+                                 "' must be 1-64 characters of a-z, 0-9, '_' and '-'");
+}
 
 std::string PlatformDescription::UnitOf(Param p) const {
   switch (p) {

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <string>
+#include <string_view>
 
 #include "engine/common/status.h"
 #include "engine/platform/swarm_params.h"
@@ -32,6 +33,11 @@ struct PlatformDescription {
   // Unit of a parameter: weights and probabilities are dimensionless.
   std::string UnitOf(Param p) const;
 };
+
+// The one rule for a platform name, wherever one enters (a description, a request): 1–64
+// characters of [a-z0-9_-], because names appear unescaped in URLs, file names and metric labels.
+// `field` is what the message calls the name ("name" in a description).
+Status ValidatePlatformName(std::string_view field, std::string_view name);
 
 // The point-mass boid platform of DESIGN §3.1: 200 agents in 1000 × 1000 boid units.
 PlatformDescription BoidPlatform();

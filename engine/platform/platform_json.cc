@@ -1,6 +1,5 @@
 #include "engine/platform/platform_json.h"
 
-#include <algorithm>
 #include <cmath>
 #include <set>
 #include <sstream>
@@ -9,12 +8,6 @@ namespace comot {
 namespace {
 
 using Json = nlohmann::json;
-
-constexpr size_t kMaxPlatformNameLength = 64;
-
-bool IsPlatformNameCharacter(char c) {
-  return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '_' || c == '-';
-}
 
 std::string Format(double value) {
   std::ostringstream out;
@@ -124,11 +117,7 @@ Result<PlatformDescription> ParseDescription(const Json& value) {
 }  // namespace
 
 Status ValidatePlatformDescription(const PlatformDescription& platform) {
-  const std::string& name = platform.name;
-  if (name.empty() || name.size() > kMaxPlatformNameLength ||
-      !std::all_of(name.begin(), name.end(), IsPlatformNameCharacter)) {
-    return Status::InvalidArgument("name '" + name + "' must be 1-64 characters of a-z, 0-9, '_' and '-'");
-  }
+  COMOT_RETURN_IF_ERROR(ValidatePlatformName("name", platform.name));
   if (platform.agent_count < 1) {
     return Status::InvalidArgument("agent_count must be at least 1, got " + std::to_string(platform.agent_count));
   }

@@ -20,10 +20,9 @@
 
 namespace comot {
 
-// Rejects a description that cannot describe a platform, naming the first bad field: a name other
-// than 1–64 characters of [a-z0-9_-] (it appears in URLs, file names and metric labels), agent_count
-// < 1, a non-positive or non-finite arena, a negative or non-finite tick, empty units, and bounds
-// that are non-finite or have min > max.
+// Rejects a description that cannot describe a platform, naming the first bad field: a name
+// ValidatePlatformName rejects, agent_count < 1, a non-positive or non-finite arena, a negative or
+// non-finite tick, empty units, and bounds that are non-finite or have min > max.
 Status ValidatePlatformDescription(const PlatformDescription& platform);
 
 // The JSON object above, bounds in the paper's parameter order.

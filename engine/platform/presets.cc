@@ -69,6 +69,15 @@ const Preset* FindPreset(const std::vector<Preset>& presets, std::string_view pl
   return nullptr;
 }
 
+std::vector<Preset> PresetsOf(const std::vector<Preset>& presets, std::string_view platform,
+                              std::string_view intent) {
+  std::vector<Preset> out;
+  for (const Preset& p : presets) {
+    if (p.platform == platform && (intent.empty() || p.intent == intent)) out.push_back(p);
+  }
+  return out;
+}
+
 Result<SwarmParams> ParseParamAssignments(std::string_view text, SwarmParams base) {
   while (!text.empty()) {
     const size_t comma = text.find(',');

@@ -28,6 +28,11 @@ Result<std::vector<Preset>> ParsePresets(std::string_view json_text);
 const Preset* FindPreset(const std::vector<Preset>& presets, std::string_view platform,
                          std::string_view name);
 
+// The presets of `platform` in the order of `presets`; with an `intent` ("collective" or "random"),
+// only those meant to show it.
+std::vector<Preset> PresetsOf(const std::vector<Preset>& presets, std::string_view platform,
+                              std::string_view intent = "");
+
 // Parses "Ws=0.1,Wa=0.5,..." over `base`: named parameters replace base values.
 Result<SwarmParams> ParseParamAssignments(std::string_view text, SwarmParams base);
 

@@ -93,11 +93,7 @@ Result<ServerArtefacts> ServerArtefacts::Load(const std::optional<std::filesyste
 }
 
 std::vector<Preset> ServerArtefacts::PresetsOf(std::string_view platform) const {
-  std::vector<Preset> out;
-  for (const Preset& p : presets) {
-    if (p.platform == platform) out.push_back(p);
-  }
-  return out;
+  return comot::PresetsOf(presets, platform);
 }
 
 const std::string& ServerArtefacts::TextOf(std::string_view file) const {

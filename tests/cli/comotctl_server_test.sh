@@ -8,30 +8,13 @@ set -uo pipefail
 ctl=$1
 comotd=$2
 gateway=$3
-work=$(mktemp -d)
 pid=
 gateway_pid=
+source "$(dirname "$0")/cli_test_lib.sh"
 stop() {  # stop PID: SIGTERM and wait
   [[ -n $1 ]] && kill -TERM "$1" 2>/dev/null && wait "$1" 2>/dev/null
 }
-trap 'stop "$gateway_pid"; stop "$pid"; rm -rf "$work"' EXIT
-failures=0
-
-expect() {  # expect NAME EXPECTED_EXIT PATTERN -- command...
-  local name=$1 want=$2 pattern=$3
-  shift 4
-  local out code
-  out=$("$@" 2>&1)
-  code=$?
-  printf '%s\n' "$out" >"$work/last.out"
-  if [[ $code -ne $want ]] || ! grep -qE -- "$pattern" <<<"$out"; then
-    echo "FAIL $name: exit $code (want $want), output:"
-    echo "$out" | head -20
-    failures=$((failures + 1))
-  else
-    echo "ok   $name"
-  fi
-}
+cleanup() { stop "$gateway_pid"; stop "$pid"; }
 
 port_in_use() { (exec 3<>"/dev/tcp/127.0.0.1/$1") 2>/dev/null; }
 free_port() {
@@ -155,7 +138,9 @@ expect "grow without gateway" 6 "server: FAILED_PRECONDITION: .*gateway" -- "$ct
 expect "tune" 0 "spherobolt tuned by comot through library version 1 .*\(3 steps\)" -- \
   "$ctl" server tune --platform spherobolt --preset SR1 --budget 3 --seed 5 "${auth[@]}"
 expect "tune table" 0 "^robot tuned +[0-9.e-]+" -- "$ctl" server tune --platform spherobolt --preset SR1 --budget 3 "${auth[@]}"
-expect "tune recent frames json" 0 '"rewardTrace":\[' -- "$ctl" --json server tune --platform spherobolt --preset SR1 \
+expect "tune baseline" 0 "spherobolt tuned by hill_climb through library version 1 .*\(3 steps\)" -- "$ctl" server tune \
+  --platform spherobolt --preset SR1 --tuner hill_climb --budget 3 "${auth[@]}"
+expect "tune recent frames json" 0 '"rewardTrace":\[.*"tuner":"comot"' -- "$ctl" --json server tune --platform spherobolt --preset SR1 \
   --recent-frames "$work/sr1.csv" --budget 2 "${auth[@]}"
 expect "tune params" 0 "tuned by comot through library version 1" -- "$ctl" server tune --platform spherobolt --budget 2 \
   --params Ws=0.01,Wa=0.01,Wc=0.01,Vmax=80,Vmin=70,Rs=25,Rc=100,Ra=100,Ps=1,Pc=1,Pa=1 "${auth[@]}"

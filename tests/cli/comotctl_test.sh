@@ -3,24 +3,7 @@
 #   comotctl_test.sh PATH_TO_COMOTCTL
 set -uo pipefail
 ctl=$1
-work=$(mktemp -d)
-trap 'rm -rf "$work"' EXIT
-failures=0
-
-expect() {  # expect NAME EXPECTED_EXIT PATTERN -- command...
-  local name=$1 want=$2 pattern=$3
-  shift 4
-  local out code
-  out=$("$@" 2>&1)
-  code=$?
-  if [[ $code -ne $want ]] || ! grep -qE -- "$pattern" <<<"$out"; then
-    echo "FAIL $name: exit $code (want $want), output:"
-    echo "$out" | head -20
-    failures=$((failures + 1))
-  else
-    echo "ok   $name"
-  fi
-}
+source "$(dirname "$0")/cli_test_lib.sh"
 
 expect "unknown preset" 2 "unknown boids preset 'nope' \(known: .*flock" -- "$ctl" simulate --preset nope
 expect "missing params" 2 "Wc is missing" -- "$ctl" simulate --params Ws=0.1,Wa=0.5

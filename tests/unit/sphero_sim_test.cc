@@ -1,4 +1,6 @@
 #include <cmath>
+#include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -72,8 +74,7 @@ TEST(SpheroBoltModel, LocatorResetsAndDriftMatchesTheConfiguredRandomWalk) {
 }
 
 TEST(SpheroSwarm, VirtualWallsHoldForEveryPaperPreset) {
-  for (const Preset& preset : Presets()) {
-    if (preset.platform != "spherobolt") continue;
+  for (const Preset& preset : PresetsOf(Presets(), "spherobolt")) {
     SpheroSwarm swarm;
     swarm.Reset(3);
     const Trajectory run = swarm.Run(preset.params, 4 * 300);  // five minutes
@@ -115,6 +116,25 @@ TEST(SpheroSwarm, ReportsPlatformUnitsAndIsDeterministic) {
     EXPECT_GT(speed, 60.0);
     EXPECT_LT(speed, 82.0);
   }
+}
+
+TEST(Presets, PresetsOfKeepsOnePlatformInOrderAndOptionallyOneIntent) {
+  const std::vector<Preset> presets = {{"spherobolt", "SR1", "", "random", {}},
+                                       {"pioneer3dx", "PC1", "", "collective", {}},
+                                       {"spherobolt", "SC1", "", "collective", {}},
+                                       {"spherobolt", "SR2", "", "random", {}}};
+  const auto names = [](const std::vector<Preset>& of) {
+    std::vector<std::string> out;
+    for (const Preset& p : of) out.push_back(p.name);
+    return out;
+  };
+  EXPECT_EQ(names(PresetsOf(presets, "spherobolt")), (std::vector<std::string>{"SR1", "SC1", "SR2"}));
+  EXPECT_EQ(names(PresetsOf(presets, "spherobolt", "random")), (std::vector<std::string>{"SR1", "SR2"}));
+  EXPECT_TRUE(PresetsOf(presets, "pioneer3dx", "random").empty());
+  EXPECT_TRUE(PresetsOf(presets, "boids").empty());
+  // The paper's Table 1 and 2: six random and six collective Sphero configurations.
+  EXPECT_EQ(PresetsOf(Presets(), "spherobolt", "random").size(), 6u);
+  EXPECT_EQ(PresetsOf(Presets(), "spherobolt", "collective").size(), 6u);
 }
 
 }  // namespace

@@ -42,12 +42,7 @@ const KnowledgeBase& BundledKb() {
 }
 
 std::vector<Preset> SpheroPresets(const std::string& intent) {
-  std::vector<Preset> out;
-  const std::vector<Preset> all = *ParsePresets(embedded::PresetsJson());
-  for (const Preset& p : all) {
-    if (p.platform == "spherobolt" && (intent.empty() || p.intent == intent)) out.push_back(p);
-  }
-  return out;
+  return PresetsOf(*ParsePresets(embedded::PresetsJson()), "spherobolt", intent);
 }
 
 RunOnPlatform SpheroRunner() {
