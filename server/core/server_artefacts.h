@@ -45,7 +45,7 @@ struct ServerArtefacts {
   // From `data_dir` (all five files must be there) or, without one, the embedded copies.
   static Result<ServerArtefacts> Load(const std::optional<std::filesystem::path>& data_dir);
 
-  // The presets of one platform, in file order.
+  // The presets of one platform, ordered by name (the JSON parser sorts keys).
   std::vector<Preset> PresetsOf(std::string_view platform) const;
   // The text of a loaded file (one of the names above).
   const std::string& TextOf(std::string_view file) const;
