@@ -15,7 +15,8 @@ const std::vector<std::string>& PlatformNames();
 // Accepts the short names above and the platforms' own (pioneer3dx, spherobolt).
 std::unique_ptr<SwarmPlatform> MakePlatform(const std::string& name);
 
-// The bundled presets of a platform whose intent is `intent` ("" for all), ordered by name (the JSON parser sorts keys).
+// The bundled presets of a platform whose intent is `intent` ("" for all), ordered by name (the JSON
+// parser sorts keys).
 std::vector<Preset> PlatformPresets(const PlatformDescription& platform, const std::string& intent = "");
 
 // Control ticks in `seconds` of platform time (a boid tick is one step).
