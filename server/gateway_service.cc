@@ -99,10 +99,7 @@ class GatewayLink {
                                                   "' is not the id this connection registered, '" + gateway_id + "'"),
                   ack);
     } else {
-      if (IsOfTheRun(window)) {
-        std::lock_guard lock(run_mutex_);
-        window.set_behaviour_id(run_behaviour_id_);
-      }
+      if (std::optional<std::int64_t> run_behaviour = RunBehaviourOf(window)) window.set_behaviour_id(*run_behaviour);
       if (std::optional<TelemetryWindowInput> stored = telemetry_.Acknowledge(window, ack)) {
         KeepForRun(window.sequence(), std::move(stored->frames));
       }
@@ -110,13 +107,15 @@ class GatewayLink {
     Send(message);
   }
 
-  bool IsOfTheRun(const v1::TelemetryWindow& window) {
+  // The behaviour of the run in progress when `window` belongs to it (see OnWindow), else none.
+  std::optional<std::int64_t> RunBehaviourOf(const v1::TelemetryWindow& window) {
     std::lock_guard lock(run_mutex_);
-    if (!run_id_ || run_behaviour_id_ == 0) return false;
-    if (window.behaviour_case() == v1::TelemetryWindow::BEHAVIOUR_NOT_SET) return true;
-    if (!window.has_params()) return false;
+    if (!run_id_ || run_behaviour_id_ == 0) return std::nullopt;
+    if (window.behaviour_case() == v1::TelemetryWindow::BEHAVIOUR_NOT_SET) return run_behaviour_id_;
+    if (!window.has_params()) return std::nullopt;
     Result<SwarmParams> params = ParamsFromProto(window.params(), "params");
-    return params.ok() && params->values == run_params_.values;
+    if (params.ok() && params->values == run_params_.values) return run_behaviour_id_;
+    return std::nullopt;
   }
 
   void KeepForRun(std::uint64_t sequence, std::vector<TrajectoryFrame> frames) {

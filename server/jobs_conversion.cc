@@ -19,7 +19,6 @@ constexpr std::array<std::pair<std::string_view, v1::Job::State>, 5> kStates = {
     {"cancelled", v1::Job::CANCELLED},
 }};
 
-
 }  // namespace
 
 Status ToProto(const JobRecord& job, v1::Job* out) {

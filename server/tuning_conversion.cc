@@ -3,11 +3,6 @@
 #include "server/types_conversion.h"
 
 namespace comot::server {
-namespace {
-
-constexpr std::uint64_t kDefaultSeed = 1;
-
-}  // namespace
 
 Result<TuneRequest> TuneRequestFromProto(const v1::TuneRequest& request) {
   TuneRequest tune;
@@ -20,9 +15,9 @@ Result<TuneRequest> TuneRequestFromProto(const v1::TuneRequest& request) {
       OptionalVersionFromProto(request.has_library_version(), request.library_version(), request.platform());
   if (!version.ok()) return version.status();
   tune.library_version = *version;
-  tune.budget = request.has_budget() ? SaturatedInt(request.budget()) : kDefaultTuneBudget;
-  tune.seed = request.has_seed() ? request.seed() : kDefaultSeed;
-  // Empty is the contract's default, which the core's request already holds; the core checks the name.
+  // Absent fields keep the core request's defaults, which are the contract's; the core checks them.
+  if (request.has_budget()) tune.budget = SaturatedInt(request.budget());
+  if (request.has_seed()) tune.seed = request.seed();
   if (!request.tuner().empty()) tune.tuner = request.tuner();
   return tune;
 }

@@ -26,17 +26,10 @@ nlohmann::ordered_json IterationMetrics(const GrowthIteration& it, const GrowthJ
 
 }  // namespace
 
-Status GrowthRecorder::Record(const GrowthIteration& it, std::int64_t tuned_behaviour_id) {
+Status GrowthRecorder::Record(const GrowthIteration& it, std::int64_t tuned_behaviour_id, std::int64_t window_count) {
   const std::string& platform = context_.platform.name;
-  std::int64_t tuned_windows = tuned_windows_;
-  if (it.iteration > 0) {
-    Result<BehaviourRecord> tuned = store_.GetBehaviour(tuned_behaviour_id);
-    if (!tuned.ok()) return tuned.status();
-    tuned_windows += tuned->window_count;
-  }
-  const LibraryVersionRecord version =
-      VersionRecordOf(it.library, "grow", context_.job_id, "growth iteration " + std::to_string(it.iteration),
-                      context_.initial_windows + tuned_windows);
+  const LibraryVersionRecord version = VersionRecordOf(
+      it.library, "grow", context_.job_id, "growth iteration " + std::to_string(it.iteration), window_count);
   const double progress = context_.planned_iterations > 0
                               ? std::min(1.0, static_cast<double>(it.iteration) / context_.planned_iterations)
                               : 0;
@@ -64,7 +57,6 @@ Status GrowthRecorder::Record(const GrowthIteration& it, std::int64_t tuned_beha
   if (!status.ok()) return status;
   last_version_ = stored_version;
   iterations_ = it.iteration;
-  tuned_windows_ = tuned_windows;
   observer_.OnActiveLibrary(platform, stored_version, it.library.random_behaviours, it.library.collective_behaviours);
   on_job_changed_();
   return Status::Ok();

@@ -25,7 +25,6 @@ struct GrowthJobContext {
   PlatformDescription platform;
   int planned_iterations = 0;                         // for progress: min(max_steps, random behaviours)
   std::map<std::string, std::int64_t> behaviour_ids;  // stored id of each initial behaviour, by name
-  std::int64_t initial_windows = 0;                   // telemetry windows of the initial behaviours
 };
 
 class GrowthRecorder {
@@ -35,8 +34,8 @@ class GrowthRecorder {
       : store_(store), context_(std::move(context)), observer_(observer), on_job_changed_(std::move(on_job_changed)) {}
 
   // Stores one iteration; `tuned_behaviour_id` is the stored behaviour it added (unused for
-  // iteration 0).
-  Status Record(const GrowthIteration& iteration, std::int64_t tuned_behaviour_id);
+  // iteration 0), `window_count` the telemetry windows of the data its library was built from.
+  Status Record(const GrowthIteration& iteration, std::int64_t tuned_behaviour_id, std::int64_t window_count);
 
   std::optional<int> last_version() const { return last_version_; }
   int iterations() const { return iterations_; }  // iterations after the initial library
@@ -48,7 +47,6 @@ class GrowthRecorder {
   std::function<void()> on_job_changed_;
   std::optional<int> last_version_;
   int iterations_ = 0;
-  std::int64_t tuned_windows_ = 0;  // windows of the behaviours added so far
 };
 
 }  // namespace comot

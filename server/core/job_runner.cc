@@ -139,7 +139,9 @@ void JobRunner::RunGrowth(GrowthPlan& plan, Worker& worker) {
   Rng draws = Rng::Derive(plan.request.seed, 1);
   const auto cancelled = [&] { return worker.cancel.load(); };
   std::int64_t last_run_behaviour_id = 0;
-  // Runs a configuration on a gateway as a new behaviour, stored first (see the header).
+  std::int64_t data_windows = plan.initial.windows;  // telemetry windows of every behaviour the loop holds
+  // Runs a configuration on a gateway as a new behaviour, stored first (see the header), and counts
+  // the windows the gateway filed under it.
   const auto run_as = [&](std::string_view origin, std::string_view label) -> RunNamedBehaviour {
     return [&, origin, label](const std::string& name, const SwarmParams& params, int ticks) -> Result<Trajectory> {
       if (cancelled()) return Status::Cancelled("job " + id + " was cancelled");
@@ -147,8 +149,13 @@ void JobRunner::RunGrowth(GrowthPlan& plan, Worker& worker) {
           {0, platform, name + "@" + id, std::string(origin), std::string(label), params, 0});
       if (!stored.ok()) return stored.status();
       last_run_behaviour_id = stored->id;
-      return gateways_.Run(platform, {"", id, stored->id, params, ticks, plan.platform.tick_seconds, placements.Next()},
-                           cancelled);
+      Result<Trajectory> trajectory = gateways_.Run(
+          platform, {"", id, stored->id, params, ticks, plan.platform.tick_seconds, placements.Next()}, cancelled);
+      if (!trajectory.ok()) return trajectory;
+      Result<BehaviourRecord> ran = store_.GetBehaviour(stored->id);  // its windows are in: the run completed
+      if (!ran.ok()) return ran.status();
+      data_windows += ran->window_count;
+      return trajectory;
     };
   };
 
@@ -164,16 +171,11 @@ void JobRunner::RunGrowth(GrowthPlan& plan, Worker& worker) {
         SampleUniform(plan.platform, draws), /*collective=*/false, plan.ticks);
     drawn = behaviour.status();
     if (!behaviour.ok()) break;
-    Result<BehaviourRecord> stored = store_.GetBehaviour(last_run_behaviour_id);
-    drawn = stored.status();
-    if (!stored.ok()) break;
     plan.initial.data.behaviours.push_back(std::move(*behaviour));
-    plan.initial.behaviour_ids.push_back(stored->id);
-    plan.initial.windows += stored->window_count;
+    plan.initial.behaviour_ids.push_back(last_run_behaviour_id);
   }
 
-  GrowthJobContext context{id, plan.platform, std::min(plan.request.max_steps, plan.initial.data.random_count()), {},
-                           plan.initial.windows};
+  GrowthJobContext context{id, plan.platform, std::min(plan.request.max_steps, plan.initial.data.random_count()), {}};
   for (size_t i = 0; i < plan.initial.behaviour_ids.size(); ++i) {
     context.behaviour_ids.emplace(plan.initial.data.behaviours[i].name, plan.initial.behaviour_ids[i]);
   }
@@ -191,7 +193,7 @@ void JobRunner::RunGrowth(GrowthPlan& plan, Worker& worker) {
                                 run_as("tuned", "collective"), comot, artefacts_.knowledge_base, spec,
                                 [&](const GrowthIteration& iteration, const RobotDataset&) -> Status {
                                   if (cancelled()) return Status::Cancelled("job " + id + " was cancelled");
-                                  return recorder.Record(iteration, last_run_behaviour_id);
+                                  return recorder.Record(iteration, last_run_behaviour_id, data_windows);
                                 });
 
   nlohmann::json result = {
