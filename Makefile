@@ -1,23 +1,47 @@
 # Front door: `make run` and `make test` work on a fresh Debian 12 machine.
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc)
+# What the build, the programs and `make run` need (README, "Dependencies", says what each is for).
 DEBIAN_PACKAGES := cmake make g++ pkg-config libeigen3-dev nlohmann-json3-dev libcli11-dev \
                    libgtest-dev libgmock-dev libbenchmark-dev libbullet-dev libsqlite3-dev \
                    libprotobuf-dev protobuf-compiler libgrpc++-dev protobuf-compiler-grpc \
-                   prometheus-cpp-dev libcivetweb-dev
-SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
+                   prometheus-cpp-dev libcivetweb-dev libspdlog-dev libssl-dev
+# What only the test suite needs on top; `make test` installs it, `make run` does not.
+DEBIAN_TEST_PACKAGES := curl
 COMOTCTL := $(BUILD_DIR)/clients/comotctl/comotctl
 
-.PHONY: deps build run test bench knowledge-base policy source-statistics comot-report paper clean
+.PHONY: deps test-deps print-debian-packages build run test bench knowledge-base policy \
+        source-statistics comot-report paper clean
+
+# install_missing PACKAGES: installs the ones dpkg does not have, as root or through sudo. Without
+# root and sudo, or when apt-get fails (no network), it stops with one line naming the packages and
+# the command that installs them; apt-get's own output is kept in a log it names.
+define install_missing
+	@missing=$$(for p in $(1); do \
+	    dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q "install ok installed" || echo $$p; done); \
+	[ -n "$$missing" ] || exit 0; \
+	missing=$$(echo $$missing); \
+	command="apt-get update && apt-get install --no-install-recommends $$missing"; \
+	if [ "$$(id -u)" = 0 ]; then as_root=; \
+	elif command -v sudo >/dev/null; then as_root=sudo; \
+	else echo "make deps: missing Debian packages: $$missing; not root and no sudo, so install them as root with: $$command" >&2; exit 1; fi; \
+	log=$$(mktemp -t comot-apt.XXXXXX.log); \
+	echo "Installing missing Debian packages: $$missing"; \
+	if ! { $$as_root env DEBIAN_FRONTEND=noninteractive apt-get update -qq && \
+	       $$as_root env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq --no-install-recommends $$missing; } >$$log 2>&1; then \
+	  echo "make deps: could not install the missing Debian packages $$missing (apt-get's output: $$log); install them with: $$command" >&2; exit 1; fi; \
+	rm -f $$log
+endef
 
 deps:
-	@missing=$$(for p in $(DEBIAN_PACKAGES); do \
-	    dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q "install ok installed" || echo $$p; done); \
-	if [ -n "$$missing" ]; then \
-	  echo "Installing missing Debian packages:" $$missing; \
-	  $(SUDO) apt-get update -qq && \
-	  DEBIAN_FRONTEND=noninteractive $(SUDO) apt-get install -y -qq --no-install-recommends $$missing; \
-	fi
+	$(call install_missing,$(DEBIAN_PACKAGES))
+
+test-deps: deps
+	$(call install_missing,$(DEBIAN_TEST_PACKAGES))
+
+# The package lists, for the test that checks them against what the build really uses.
+print-debian-packages:
+	@echo $(DEBIAN_PACKAGES) $(DEBIAN_TEST_PACKAGES)
 
 build: deps
 	cmake -S . -B $(BUILD_DIR) -DCMAKE_BUILD_TYPE=Release
@@ -33,7 +57,7 @@ run: build
 demo: build
 	$(COMOTCTL) demo
 
-test: build
+test: test-deps build
 	cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
 
 bench: build

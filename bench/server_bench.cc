@@ -1,7 +1,8 @@
 // comotd's figures (issue 6 targets), against an in-process server on loopback ports over a
 // temporary SQLite file, driven by real gRPC and HTTP clients in the same process:
 //  - telemetry ingest over gRPC Upload streams: robot-frames per second, target ≥ 100 k, with the
-//    windows a gateway sends (ten control ticks of the 8-robot Pioneer swarm);
+//    windows a gateway sends (ten control ticks of the 8-robot Pioneer swarm), and as a multiple of
+//    SQLite's raw insert rate for the same windows on the same machine;
 //  - memory: the process's RSS (/proc/self/status) before and after that sustained ingest run — flat
 //    means no growth with the data ingested (the issue's figure is over 5 minutes: --ingest-seconds 300);
 //  - Tune latency with 8 concurrent clients, p50 / p99, target p99 ≤ 100 ms;
@@ -9,12 +10,13 @@
 //    and again after the ingest run has stored its windows.
 // Client and server share the machine's cores, so every figure is a lower bound for the server.
 //   server_bench [--ingest-seconds 30] [--ingest-streams 2] [--window-frames 10]
-//                [--tune-clients 8] [--tune-calls 50] [--http-clients 4] [--http-seconds 5]
+//                [--tune-clients 8] [--tune-calls 50] [--http-clients 4] [--http-seconds 5] [--sqlite-seconds 5]
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
@@ -35,6 +37,9 @@
 #include "robot_gateways/sphero/sphero_swarm.h"
 #include "server/comotd.h"
 #include "server/types_conversion.h"
+#include "storage/database.h"
+#include "storage/frames_codec.h"
+#include "storage/transaction.h"
 
 namespace {
 
@@ -138,6 +143,38 @@ IngestResult Ingest(const std::shared_ptr<grpc::Channel>& channel, const v1::Tel
   result.windows = static_cast<double>(accepted.load());
   result.robot_frames = result.windows * templ.frames_size() * 8;
   return result;
+}
+
+// SQLite's own insert rate on this machine, in robot-frames per second: `blob_bytes` blobs (one
+// stored window each) into a bare table of a fresh file at `path`, under the store's pragmas (WAL,
+// synchronous = FULL: every commit waits for the disk), `per_transaction` windows per transaction,
+// for `seconds`. Each insert prepares its statement as the store does.
+double RawSqliteRobotFrames(const std::filesystem::path& path, size_t blob_bytes, int robot_frames_per_window,
+                            int per_transaction, double seconds) {
+  Result<Database> db = Database::Open(path);
+  Status status = db.ok() ? db->Exec("PRAGMA journal_mode = WAL; PRAGMA synchronous = FULL; "
+                                     "CREATE TABLE windows (id INTEGER PRIMARY KEY, gateway TEXT, seq INTEGER, "
+                                     "frames BLOB)")
+                          : db.status();
+  const std::vector<std::uint8_t> blob(blob_bytes, 0x5a);
+  std::int64_t seq = 0;
+  const auto start = Clock::now();
+  while (status.ok() && SecondsSince(start) < seconds) {
+    status = InTransaction(*db, [&]() -> Status {
+      for (int w = 0; w < per_transaction; ++w) {
+        Result<Statement> insert = db->Prepare("INSERT INTO windows (gateway, seq, frames) VALUES (?, ?, ?)");
+        if (!insert.ok()) return insert.status();
+        insert->BindAll(std::string_view("bench"), ++seq, blob);
+        COMOT_RETURN_IF_ERROR(insert->Run());
+      }
+      return Status::Ok();
+    });
+  }
+  if (!status.ok()) {
+    std::fprintf(stderr, "SQLite reference: %s\n", status.message().c_str());
+    std::exit(1);
+  }
+  return static_cast<double>(seq) * robot_frames_per_window / SecondsSince(start);
 }
 
 // Stored windows of every Sphero preset and an active library built from them, so Tune can run.
@@ -244,7 +281,7 @@ double HttpRate(int port, int clients, double seconds) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  double ingest_seconds = 30.0, http_seconds = 5.0;
+  double ingest_seconds = 30.0, http_seconds = 5.0, sqlite_seconds = 5.0;
   int ingest_streams = 2, window_frames = 10, tune_clients = 8, tune_calls = 50, http_clients = 4;
   CLI::App app{"comotd benchmarks: telemetry ingest, memory, Tune latency, HTTP throughput"};
   app.add_option("--ingest-seconds", ingest_seconds, "length of the sustained ingest run")->capture_default_str();
@@ -254,6 +291,7 @@ int main(int argc, char** argv) {
   app.add_option("--tune-calls", tune_calls, "Tune calls per client")->capture_default_str();
   app.add_option("--http-clients", http_clients, "concurrent keep-alive HTTP clients")->capture_default_str();
   app.add_option("--http-seconds", http_seconds, "length of the HTTP run")->capture_default_str();
+  app.add_option("--sqlite-seconds", sqlite_seconds, "length of each raw SQLite insert run")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
 
   const std::filesystem::path dir =
@@ -285,10 +323,30 @@ int main(int argc, char** argv) {
   const double rss_before = RssMiB();
   const IngestResult ingest = Ingest(channel, templ, ingest_streams, ingest_seconds, "sustained");
   const double rss_after = RssMiB();
+  // Absolute rates differ 2–3x between machines of the same kind, mostly in how fast the disk syncs
+  // and the core runs SQLite. SQLite inserting the same windows on the same file system with the same
+  // pragmas is bound by the same two, so the ingest over it is largely machine-independent. Upload
+  // commits a stream's windows in batches (up to 64 windows or 65 536 robot-frames, see
+  // server/telemetry_api.cc), so the reference runs one window per transaction and that batch size.
+  const int robot_frames_per_window = window_frames * 8;
+  const size_t blob_bytes =  // stored windows carry the gateway's per-frame seconds
+      static_cast<size_t>(window_frames) * (8 * kBytesPerRobotFrame + kBytesPerFrameSeconds);
+  const int batch = std::min(64, ((1 << 16) + robot_frames_per_window - 1) / robot_frames_per_window);
+  const double sqlite_single =
+      RawSqliteRobotFrames(dir / "sqlite_single.db", blob_bytes, robot_frames_per_window, 1, sqlite_seconds);
+  const double sqlite_batched =
+      RawSqliteRobotFrames(dir / "sqlite_batched.db", blob_bytes, robot_frames_per_window, batch, sqlite_seconds);
+  const double ingest_rate = ingest.robot_frames / ingest.seconds;
   std::printf("telemetry ingest (gRPC Upload, %d streams, %d-frame windows of 8 robots): %.0f robot-frames/s "
-              "(%.0f windows/s over %.1f s; target >= 100000)\n",
-              ingest_streams, window_frames, ingest.robot_frames / ingest.seconds, ingest.windows / ingest.seconds,
-              ingest.seconds);
+              "(%.0f windows/s over %.1f s; target >= 100000) = %.2f x SQLite's raw insert rate batched as "
+              "Upload batches\n",
+              ingest_streams, window_frames, ingest_rate, ingest.windows / ingest.seconds, ingest.seconds,
+              ingest_rate / sqlite_batched);
+  std::printf("  SQLite raw insert of %zu-byte windows, bare table, WAL, synchronous=FULL, same file system: "
+              "%.0f robot-frames/s one window per transaction (ingest = %.2f x), %.0f robot-frames/s %d per "
+              "transaction as Upload batches them (ingest = %.2f x)\n",
+              blob_bytes, sqlite_single, ingest_rate / sqlite_single, sqlite_batched, batch,
+              ingest_rate / sqlite_batched);
   std::printf("memory (RSS of server and clients) around that run: %.1f MiB before, %.1f MiB after (%+.1f MiB for "
               "%.1f M robot-frames stored)\n",
               rss_before, rss_after, rss_after - rss_before, ingest.robot_frames / 1e6);

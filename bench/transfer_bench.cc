@@ -2,7 +2,8 @@
 //  - library build on 4 M boid source rows: summarising the source per class on the recognition view
 //    (what `make source-statistics` does once) plus Algorithm 1 in both directions for configurations
 //    and features against the robot data (what every rebuild does) — target ≤ 1 s;
-//  - transfer throughput: R2B of robot feature rows, values per second — target ≥ 50 M/s;
+//  - transfer throughput: R2B of robot feature rows, values per second — target ≥ 50 M/s — and as a
+//    multiple of a plain per-feature affine map over the same values on the same machine;
 //  - one robot tuning through the library (R2B → CoMoT ≤ 10 steps on 200 boids → B2R), p50 / p99 over
 //    random Sphero configurations — target p99 ≤ 100 ms.
 //   transfer_bench [--rows 4000000] [--starts 500]
@@ -100,8 +101,34 @@ int main(int argc, char** argv) {
     ++repeats;
   } while (SecondsSince(t_apply) < 1.0);
   const double values_per_second = repeats * static_cast<double>(features.size()) / SecondsSince(t_apply);
-  std::printf("transfer: %.1f M values/s R2B (%.1f ns per 11-feature row; target >= 50 M values/s)\n",
-              values_per_second / 1e6, 1e9 * kRecognitionFeatureCount / values_per_second);
+  // Absolute rates differ 2–3x between machines of the same kind. The reference is the floor of any
+  // per-feature map: the same buffer through y = a·x + b per feature, in place, for as long. Both
+  // stream the same values through the same core and memory, so R2B / affine says what R2B's
+  // per-value work costs over that floor, largely whatever the machine. Odd passes apply the inverse
+  // map, so the values stay in range (one direction repeated drifts to infinity or into denormals).
+  double forward_a[kMaxViewWidth], forward_b[kMaxViewWidth], inverse_a[kMaxViewWidth], inverse_b[kMaxViewWidth];
+  for (int k = 0; k < kRecognitionFeatureCount; ++k) {
+    forward_a[k] = 1.5 + 0.1 * k;
+    forward_b[k] = 0.25 * k;
+    inverse_a[k] = 1.0 / forward_a[k];
+    inverse_b[k] = -forward_b[k] / forward_a[k];
+  }
+  const auto t_affine = Clock::now();
+  int passes = 0;
+  do {
+    const double* a = passes % 2 == 0 ? forward_a : inverse_a;
+    const double* b = passes % 2 == 0 ? forward_b : inverse_b;
+    for (size_t r = 0; r < n; ++r) {
+      double* row = features.data() + r * kRecognitionFeatureCount;
+      for (int k = 0; k < kRecognitionFeatureCount; ++k) row[k] = a[k] * row[k] + b[k];
+    }
+    ++passes;
+  } while (SecondsSince(t_affine) < 1.0);
+  const double affine_per_second = passes * static_cast<double>(features.size()) / SecondsSince(t_affine);
+  std::printf("transfer: %.1f M values/s R2B (%.1f ns per 11-feature row; target >= 50 M values/s) = %.2f x the "
+              "%.1f M values/s of a plain affine map y = a*x + b per feature on this machine\n",
+              values_per_second / 1e6, 1e9 * kRecognitionFeatureCount / values_per_second,
+              values_per_second / affine_per_second, affine_per_second / 1e6);
 
   const PlatformDescription robot_platform = sphero.description();
   ComotTuner comot(*policy);

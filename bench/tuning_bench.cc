@@ -1,6 +1,7 @@
 // CoMoT figures on one core: environment steps per second and the latency of one tuning
 // (≤ 10 ten-tick windows on a running swarm of 200 boids, greedy policy), p50 / p99 over 500
-// uniformly sampled starts, for CoMoT and the two baselines.
+// uniformly sampled starts, for CoMoT and the two baselines, in milliseconds and in boid windows (the
+// time one environment step takes on the same machine).
 //   tuning_bench [--starts 500]
 #include <algorithm>
 #include <chrono>
@@ -50,6 +51,11 @@ int main(int argc, char** argv) {
   const double env_seconds = std::chrono::duration<double>(Clock::now() - env_start).count();
   std::printf("environment: %.0f steps/s (one step = 10 ticks of 200 boids + 2000 classifications)\n",
               steps / env_seconds);
+  // Absolute latencies differ 2–3x between machines of the same kind. A tuning is mostly boid windows
+  // (one per evaluation), so its latency over the mean time of one environment step above (a 10-tick
+  // window of the same 200-boid swarm, simulated and classified, over the same seeded episodes on every
+  // machine) counts windows' worth of work, which a faster or slower core changes little.
+  const double window_ms = 1e3 * env_seconds / steps;
 
   const PlatformDescription boids = BoidPlatform();
   ComotTuner comot(*policy);
@@ -66,8 +72,11 @@ int main(int argc, char** argv) {
       tuner->Tune(start, boids, 10, std::ref(evaluate));
       latency.push_back(std::chrono::duration<double, std::milli>(Clock::now() - t0).count());
     }
-    std::printf("tune %-13s p50 %.2f ms  p99 %.2f ms  max %.2f ms  (%d starts, budget 10)\n", tuner->name().c_str(),
-                Quantile(latency, 0.5), Quantile(latency, 0.99), Quantile(latency, 1.0), starts);
+    const double p50 = Quantile(latency, 0.5), p99 = Quantile(latency, 0.99);
+    std::printf("tune %-13s p50 %.2f ms  p99 %.2f ms  max %.2f ms  (%d starts, budget 10)  = p50 %.1f, p99 %.1f "
+                "boid windows of %.3f ms\n",
+                tuner->name().c_str(), p50, p99, Quantile(latency, 1.0), starts, p50 / window_ms, p99 / window_ms,
+                window_ms);
   }
   return 0;
 }

@@ -363,7 +363,7 @@ TEST_F(ApiTest, NotFoundAlreadyExistsAndFailedPreconditionOnBothFrontEnds) {
   v1::TuneResponse tuned;
   status = tuning_->Tune(Context().get(), tune, &tuned);
   EXPECT_EQ(status.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
-  EXPECT_THAT(status.error_message(), HasSubstr("no library yet"));
+  EXPECT_THAT(status.error_message(), HasSubstr("has no active library version"));
   const TestHttpResponse http = Http("POST", "/v1/platforms/spherobolt:tune", Body(tune));
   EXPECT_EQ(http.status, 412);
   ExpectSameAnswer(status, tuned, http);
@@ -550,7 +550,7 @@ TEST_F(ApiTest, TuneLiveTunesWithTheRobotsInTheLoop) {
     SpheroInTheLoop client(*tuning_);
     ASSERT_TRUE(client.Start(start));
     EXPECT_FALSE(client.Run().has_value());
-    EXPECT_EQ(client.Finish().error_code(), grpc::StatusCode::FAILED_PRECONDITION);  // no library yet
+    EXPECT_EQ(client.Finish().error_code(), grpc::StatusCode::FAILED_PRECONDITION);  // no active library version
   }
   SetUpLibrary();
   start.set_max_steps(6);

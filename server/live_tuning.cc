@@ -7,6 +7,7 @@
 #include "engine/recognition/knowledge_base.h"
 #include "engine/transfer/robot_recognition.h"
 #include "engine/tuning/comot_policy.h"
+#include "server/core/library_tuner.h"
 #include "server/core/telemetry_window.h"
 #include "storage/status_context.h"
 
@@ -31,8 +32,7 @@ Result<LibraryVersionDetail> LibraryFor(ServiceCore& core, const LiveTuningStart
   Result<PlatformInfo> platform = core.platforms().GetPlatform(start.platform);
   if (!platform.ok()) return platform.status();
   if (!platform->active_version) {
-    return Status::FailedPrecondition("platform " + start.platform +
-                                      " has no library yet: rebuild or grow one before tuning");
+    return NoActiveLibrary(start.platform);
   }
   return core.libraries().GetLibraryVersion(start.platform, platform->active_version);
 }

@@ -32,4 +32,13 @@ if(TARGET comotd)
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/comotctl_server_test.sh $<TARGET_FILE:comotctl> $<TARGET_FILE:comotd>
                    $<TARGET_FILE:server_test_gateway>)
   set_tests_properties(comotctl_server_cli PROPERTIES TIMEOUT 300)
+  add_test(NAME readme_walk_and_listing
+           COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/readme_test.sh ${PROJECT_SOURCE_DIR}/README.md
+                   $<TARGET_FILE:comotctl> $<TARGET_FILE:comotd>)
+  set_tests_properties(readme_walk_and_listing PROPERTIES TIMEOUT 300)
 endif()
+
+# Every Debian package the build and the tests use is one `make deps` / `make test` installs.
+add_test(NAME debian_packages_guard
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/deps/debian_packages_guard.sh ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(debian_packages_guard PROPERTIES TIMEOUT 300)

@@ -4,6 +4,10 @@
 #include "clients/comotctl/cli_support.h"
 #include "clients/comotctl/commands.h"
 
+namespace {
+constexpr int kUsageExitCode = 2;
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{"comotctl: automatic collective-motion tuning (comot) command line"};
   app.require_subcommand(1);
@@ -20,7 +24,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // CLI11's own codes (105, 106, ...) are not comotctl's: every usage error exits 2, as the
+    // documented exit codes say; --help stays 0.
+    return app.exit(e) == 0 ? 0 : kUsageExitCode;
   } catch (const comot::cli::CommandError& e) {
     std::cerr << "comotctl: " << e.what() << "\n";
     return e.exit_code();

@@ -29,7 +29,7 @@ struct UploadOptions {
   std::string gateway_id;
   ConfigurationFlags configuration;
   v1::Label label = v1::LABEL_UNLABELLED;  // unlabelled: the window carries no label
-  int window_frames = 40;
+  int window_frames = 10;  // ten control ticks, comot's window everywhere
   uint64_t first_sequence = 1;
 };
 

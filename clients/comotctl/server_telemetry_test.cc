@@ -144,12 +144,12 @@ TEST(UploadArguments, ParseIntoOptions) {
   EXPECT_EQ(o.first_sequence, 41u);
 }
 
-TEST(UploadArguments, DefaultsAreFortyFrameUnlabelledWindowsFromSequenceOne) {
+TEST(UploadArguments, DefaultsAreTenTickUnlabelledWindowsFromSequenceOne) {
   UploadOptions o;
   ASSERT_EQ(ParseUpload({__FILE__, "--platform", "p", "--gateway-id", "g", "--behaviour-id", "3"}, o), "");
   EXPECT_EQ(o.configuration.behaviour_id, 3);
   EXPECT_EQ(o.label, v1::LABEL_UNLABELLED);
-  EXPECT_EQ(o.window_frames, 40);
+  EXPECT_EQ(o.window_frames, 10);
   EXPECT_EQ(o.first_sequence, 1u);
 }
 

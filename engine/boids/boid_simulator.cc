@@ -6,10 +6,8 @@
 #include "engine/boids/boid_rule.h"
 
 namespace comot {
-namespace {
 
-// Mirrors a coordinate that left [0, extent] back inside and flips its velocity component.
-void Reflect(double extent, double& p, double& v) {
+void ReflectOffWall(double extent, double& p, double& v) {
   if (p < 0.0) {
     p = -p;
     v = -v;
@@ -20,8 +18,6 @@ void Reflect(double extent, double& p, double& v) {
   // A velocity larger than the arena could still leave it after one reflection.
   if (p < 0.0 || p > extent) p = std::fmod(std::fabs(p), extent);
 }
-
-}  // namespace
 
 BoidSimulator::BoidSimulator(const BoidArena& arena, const SwarmParams& params, uint64_t seed)
     : arena_(arena), params_(params), rng_(seed) {
@@ -47,8 +43,8 @@ void BoidSimulator::Step(std::vector<double>* features) {
     double vy = v.y;
     double px = frame_.x[i] + vx;
     double py = frame_.y[i] + vy;
-    Reflect(arena_.width, px, vx);
-    Reflect(arena_.height, py, vy);
+    ReflectOffWall(arena_.width, px, vx);
+    ReflectOffWall(arena_.height, py, vy);
     frame_.x[i] = px;
     frame_.y[i] = py;
     frame_.vx[i] = vx;

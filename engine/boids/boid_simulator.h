@@ -16,6 +16,10 @@
 
 namespace comot {
 
+// The arena's walls: mirrors a coordinate that left [0, extent] back inside and flips its velocity
+// component.
+void ReflectOffWall(double extent, double& p, double& v);
+
 struct BoidArena {
   int agents = 200;
   double width = 1000.0;

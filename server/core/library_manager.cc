@@ -90,6 +90,11 @@ Result<std::vector<GrowthRecord>> LibraryManager::GrowthHistory(std::string_view
 }
 
 Result<LibraryVersionInfo> LibraryManager::AddVersion(LibraryVersionRecord record, bool activate) {
+  // A platform's first version is active whatever the caller asked: with no active version, Tune
+  // has nothing to use, and no earlier choice can be overridden.
+  Result<std::optional<int>> active = store_.ActiveVersion(record.platform);
+  if (!active.ok()) return active.status();
+  activate = activate || !active->has_value();
   Result<int> version = activate ? store_.AddLibraryVersionAndActivate(record) : store_.AddLibraryVersion(record);
   if (!version.ok()) return version.status();
   Result<LibraryVersionRecord> stored = store_.GetLibraryVersion(record.platform, *version);

@@ -52,13 +52,19 @@ Result<TuneOutcome> LibraryTuner::Tune(const TuneRequest& request) {
   return outcome;
 }
 
+Status NoActiveLibrary(std::string_view platform) {
+  return Status::FailedPrecondition("platform " + std::string(platform) +
+                                    " has no active library version to tune through: rebuild one (a platform's first "
+                                    "version becomes active), grow one, or activate a stored version (SetActiveVersion; "
+                                    "comotctl server library rollback VERSION)");
+}
+
 Result<int> LibraryTuner::LibraryVersionFor(const TuneRequest& request) {
   if (request.library_version) return *request.library_version;
   Result<std::optional<int>> active = store_.ActiveVersion(request.platform);
   if (!active.ok()) return active.status();
   if (!active->has_value()) {
-    return Status::FailedPrecondition("platform " + request.platform +
-                                      " has no library yet: rebuild or grow one before tuning");
+    return NoActiveLibrary(request.platform);
   }
   return **active;
 }

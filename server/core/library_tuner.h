@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "engine/common/status.h"
@@ -58,6 +59,10 @@ struct TuneOutcome {
   std::optional<double> recent_structured_fraction;
 };
 
+// The FAILED_PRECONDITION of tuning a platform that has no active library version; it says how to get
+// one.
+Status NoActiveLibrary(std::string_view platform);
+
 class LibraryTuner {
  public:
   LibraryTuner(Store& store, const ServerArtefacts& artefacts, PlatformCatalog& platforms, LibraryCache& cache,
@@ -66,7 +71,7 @@ class LibraryTuner {
 
   // NOT_FOUND for an unknown platform or library version; INVALID_ARGUMENT for parameters outside the
   // bounds, a budget outside [1, kMaxTuneBudget], an unknown tuner or bad recent frames;
-  // FAILED_PRECONDITION when the platform has no library yet.
+  // FAILED_PRECONDITION (NoActiveLibrary) when the platform has no active library version.
   Result<TuneOutcome> Tune(const TuneRequest& request);
 
  private:

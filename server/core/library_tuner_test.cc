@@ -53,7 +53,7 @@ class TuningTest : public CoreTest {
 TEST_F(TuningTest, TuningNeedsALibrary) {
   const Status s = core().tuning().Tune(Request()).status();
   EXPECT_EQ(s.code(), Status::Code::kFailedPrecondition);
-  EXPECT_THAT(s.message(), HasSubstr("platform spherobolt has no library yet"));
+  EXPECT_THAT(s.message(), HasSubstr("platform spherobolt has no active library version"));
   // A bad argument is one whatever the platform's state.
   TuneRequest unknown_tuner = Request();
   unknown_tuner.tuner = "annealing";

@@ -11,41 +11,8 @@ gateway=$3
 pid=
 gateway_pid=
 source "$(dirname "$0")/cli_test_lib.sh"
-stop() {  # stop PID: SIGTERM and wait
-  [[ -n $1 ]] && kill -TERM "$1" 2>/dev/null && wait "$1" 2>/dev/null
-}
+source "$(dirname "$0")/comotd_test_lib.sh"
 cleanup() { stop "$gateway_pid"; stop "$pid"; }
-
-port_in_use() { (exec 3<>"/dev/tcp/127.0.0.1/$1") 2>/dev/null; }
-free_port() {
-  local port
-  while :; do
-    port=$((20000 + RANDOM % 30000))
-    port_in_use "$port" || { echo "$port"; return; }
-  done
-}
-
-start_comotd() {  # start_comotd LOG ARGS...: sets pid and grpc_port, or exits with the log
-  local log=$1
-  shift
-  # A port may be taken between the check and comotd's bind; comotd then exits, and we try again.
-  for _ in 1 2 3 4 5; do
-    grpc_port=$(free_port)
-    http_port=$(free_port)
-    "$comotd" --grpc-listen "127.0.0.1:$grpc_port" --http-listen "127.0.0.1:$http_port" "$@" >"$log" 2>&1 &
-    pid=$!
-    for _ in $(seq 1 150); do
-      kill -0 "$pid" 2>/dev/null || break
-      port_in_use "$grpc_port" && return
-      sleep 0.2
-    done
-    stop "$pid"
-    pid=
-  done
-  echo "FAIL comotd did not start; its log:"
-  cat "$log"
-  exit 1
-}
 
 echo "secret-$RANDOM-$RANDOM" >"$work/token"
 chmod 600 "$work/token"
@@ -87,20 +54,20 @@ expect "create again" 8 "server: ALREADY_EXISTS" -- "$ctl" server platforms crea
 echo '{"name": "bad", "agentCount": "many"}' >"$work/bad_platform.json"
 expect "create malformed" 1 "bad_platform.json: malformed JSON" -- "$ctl" server platforms create "$work/bad_platform.json" "${auth[@]}"
 
-# Telemetry: recordings of a collective and a random preset, 120 frames each (3 windows of 40).
+# Telemetry: recordings of a collective and a random preset, 120 frames each (12 ten-tick windows).
 "$ctl" platform run sphero SC1 --seconds 30 --out "$work/sc1" >/dev/null || failures=$((failures + 1))
 "$ctl" platform run sphero SR1 --seconds 30 --out "$work/sr1" >/dev/null || failures=$((failures + 1))
 upload=("$ctl" server telemetry upload --platform spherobolt --gateway-id cli-test "${auth[@]}")
 expect "upload without token" 5 "server: UNAUTHENTICATED" -- "$ctl" server telemetry upload "$work/sc1.csv" \
   --platform spherobolt --gateway-id cli-test --params Ws=0,Wa=1,Wc=1,Vmax=80,Vmin=70,Rs=25,Rc=100,Ra=50,Ps=1,Pc=1,Pa=1
-expect "upload" 0 "120 frames of 3 robots in 3 windows .* sequences 1-3" -- "${upload[@]}" "$work/sc1.csv" --preset SC1
-expect "upload summary" 0 "^0 +3 +0 +3" -- "${upload[@]}" "$work/sc1.csv" --preset SC1
-expect "upload again is idempotent json" 0 '"accepted":"0","duplicates":"3","rejected":"0"' -- \
+expect "upload" 0 "120 frames of 3 robots in 12 windows .* sequences 1-12" -- "${upload[@]}" "$work/sc1.csv" --preset SC1
+expect "upload summary" 0 "^0 +12 +0 +12" -- "${upload[@]}" "$work/sc1.csv" --preset SC1
+expect "upload again is idempotent json" 0 '"accepted":"0","duplicates":"12","rejected":"0"' -- \
   "${upload[@]}" "$work/sc1.csv" --preset SC1 --json
-expect "reused sequences" 4 "rejected 3 of 3 windows" -- "${upload[@]}" "$work/sr1.csv" --preset SR1
-expect "reused sequences hint" 4 "--first-sequence 4" -- "${upload[@]}" "$work/sr1.csv" --preset SR1
-expect "upload continues" 0 "^3 +0 +0 +6" -- "${upload[@]}" "$work/sr1.csv" --preset SR1 --first-sequence 4
-expect "upload labelled params" 0 "^6 +0 +0 +12" -- "${upload[@]}" "$work/sr1.csv" --window-frames 20 --first-sequence 7 \
+expect "reused sequences" 4 "rejected 12 of 12 windows" -- "${upload[@]}" "$work/sr1.csv" --preset SR1
+expect "reused sequences hint" 4 "--first-sequence 13" -- "${upload[@]}" "$work/sr1.csv" --preset SR1
+expect "upload continues" 0 "^12 +0 +0 +24" -- "${upload[@]}" "$work/sr1.csv" --preset SR1 --first-sequence 13
+expect "upload labelled params" 0 "^6 +0 +0 +30" -- "${upload[@]}" "$work/sr1.csv" --window-frames 20 --first-sequence 25 \
   --preset SR1 --params Wa=0.02 --label random
 expect "upload unknown platform" 3 "server: NOT_FOUND: .*roomba" -- "$ctl" server telemetry upload "$work/sc1.csv" \
   --platform roomba --gateway-id cli-test --preset SC1 "${auth[@]}"
@@ -116,7 +83,10 @@ expect "upload wrong robot count" 4 "rejected" -- "$ctl" server telemetry upload
 
 # Library: tuning needs one, growth a gateway.
 expect "tune without library" 6 "server: FAILED_PRECONDITION" -- "$ctl" server tune --platform spherobolt --preset SR1 "${auth[@]}"
-expect "rebuild" 0 "spherobolt library version 1 \(active\): rebuild" -- "$ctl" server library rebuild --platform spherobolt --activate "${auth[@]}"
+expect "tune without library hint" 6 "no active library version .*rebuild one" -- "$ctl" server tune --platform spherobolt --preset SR1 "${auth[@]}"
+expect "library without platform" 2 "--platform is required" -- "$ctl" server library versions "${auth[@]}"
+# A platform's first version is active without --activate.
+expect "rebuild" 0 "spherobolt library version 1 \(active\): rebuild" -- "$ctl" server library rebuild --platform spherobolt "${auth[@]}"
 expect "rebuild without token" 5 "server: UNAUTHENTICATED" -- "$ctl" server library rebuild --platform spherobolt
 expect "rebuild no data" 6 "server: FAILED_PRECONDITION" -- "$ctl" server library rebuild --platform testbot "${auth[@]}"
 expect "versions" 0 "^1 +\* +rebuild" -- "$ctl" server library versions --platform spherobolt "${auth[@]}"

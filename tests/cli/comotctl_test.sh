@@ -10,8 +10,8 @@ expect "missing params" 2 "Wc is missing" -- "$ctl" simulate --params Ws=0.1,Wa=
 expect "bad param name" 1 "unknown parameter 'Wz'" -- "$ctl" simulate --preset flock --params Wz=1
 expect "bad param value" 1 "Wa: 'x' is not a finite number" -- "$ctl" simulate --preset flock --params Wa=x
 expect "out of bounds" 1 "Ra = 900 is outside \[20, 500\]" -- "$ctl" simulate --preset flock --params Ra=900
-expect "bad rater" 105 "rater" -- "$ctl" simulate --preset flock --rater human
-expect "no subcommand" 106 "subcommand" -- "$ctl"
+expect "bad rater" 2 "rater" -- "$ctl" simulate --preset flock --rater human
+expect "no subcommand" 2 "subcommand" -- "$ctl"
 
 expect "simulate preset" 0 "cumulative reward" -- "$ctl" simulate --preset school --windows 5 --trajectory "$work/t.csv"
 lines=$(wc -l <"$work/t.csv")
@@ -33,7 +33,7 @@ expect "demo" 0 "school .*collective" -- "$ctl" demo
 
 expect "tune comot" 0 "comot tuned in .* ms \(10 windows\)" -- "$ctl" tune --preset drift --windows 20
 expect "tune baseline json" 0 '"tuner": "hill_climb"' -- "$ctl" --json tune --preset murmur --tuner hill_climb --budget 3 --windows 5
-expect "tune bad budget" 105 "budget" -- "$ctl" tune --preset drift --budget 0
+expect "tune bad budget" 2 "budget" -- "$ctl" tune --preset drift --budget 0
 expect "policy evaluate" 0 "^comot " -- "$ctl" policy evaluate --starts 4 --report "$work/report/comot.md"
 [[ -s "$work/report/figures/comot_success.svg" ]] && echo "ok   report figure" || { echo "FAIL report figure"; failures=$((failures + 1)); }
 expect "policy train" 0 "PPO, 32 episodes" -- "$ctl" policy train --episodes 32 --seed 4 --out "$work/p.json" --checkpoint "$work/ck.json" --checkpoint-every 16
