@@ -21,6 +21,7 @@ add_library(comot_engine STATIC
   recognition/dataset_generator.cc
   recognition/decision_tree.cc
   recognition/evaluation.cc
+  recognition/ground_truth.cc
   recognition/knowledge_base.cc
   recognition/labelled_dataset.cc
   recognition/rater.cc

@@ -22,6 +22,8 @@ comot_unit_test(coverage_test)
 comot_unit_test(transfer_test)
 comot_unit_test(transfer_library_test)
 target_link_libraries(transfer_library_test PRIVATE comot_sphero comot_bundled_data)
+comot_unit_test(ground_truth_test)
+target_link_libraries(ground_truth_test PRIVATE comot_sphero comot_bundled_data)
 comot_unit_test(platform_json_test)
 target_link_libraries(platform_json_test PRIVATE comot_sphero comot_bundled_data)
 

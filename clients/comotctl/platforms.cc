@@ -14,7 +14,7 @@ namespace comot::cli {
 
 const std::vector<std::string>& PlatformNames() {
 #ifdef COMOT_WITH_PIONEER
-  static const std::vector<std::string> names = {"boids", "pioneer", "sphero"};
+  static const std::vector<std::string> names = {"boids", "pioneer", "pioneer-spread", "sphero"};
 #else
   static const std::vector<std::string> names = {"boids", "sphero"};
 #endif
@@ -26,7 +26,8 @@ std::unique_ptr<SwarmPlatform> MakePlatform(const std::string& name) {
   if (name == "sphero" || name == "spherobolt") return std::make_unique<SpheroSwarm>();
 #ifdef COMOT_WITH_PIONEER
   if (name == "pioneer" || name == "pioneer3dx") return std::make_unique<PioneerSwarm>();
-  throw CommandError("unknown platform '" + name + "' (known: boids, pioneer, sphero)", 2);
+  if (name == "pioneer-spread") return std::make_unique<PioneerSwarm>(PioneerSwarmOptions::Spread());
+  throw CommandError("unknown platform '" + name + "' (known: boids, pioneer, pioneer-spread, sphero)", 2);
 #else
   throw CommandError("unknown platform '" + name + "' (known: boids, sphero; this build has no Bullet gateways)", 2);
 #endif

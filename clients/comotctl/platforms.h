@@ -10,7 +10,8 @@
 
 namespace comot::cli {
 
-// boids, pioneer (when built with the Bullet gateways) and sphero.
+// boids, pioneer and pioneer-spread (when built with the Bullet gateways: the lab deployment and the
+// earlier spread one, PioneerSwarmOptions) and sphero.
 const std::vector<std::string>& PlatformNames();
 // Accepts the short names above and the platforms' own (pioneer3dx, spherobolt).
 std::unique_ptr<SwarmPlatform> MakePlatform(const std::string& name);

@@ -17,6 +17,29 @@ struct ParamBounds {
   double span() const { return max - min; }
 };
 
+// What collective motion means on a platform, in its own units: the thresholds of the library-free
+// ground truth (engine/recognition/ground_truth.h). None depends on a configuration's radii, so no
+// tuner can lower the bar by changing them. A platform with link_length 0 describes none.
+struct CollectiveCriteria {
+  double link_length = 0.0;         // robots nearer than this are linked; linked robots form groups
+  double min_group_share = 0.75;    // of the swarm in the largest linked group
+  double min_polarisation = 0.8;    // |Σ v/|v|| / N
+  double min_spacing_bodies = 1.5;  // mean nearest-neighbour distance in body lengths: no pile-up
+  double min_speed = 0.0;           // mean speed, speed unit: a parked swarm is not a flock
+  double contact_distance = 0.0;    // nearer than this two robots (nearly) touch: the pile-up count
+  double transient_seconds = 10.0;  // a behaviour is judged on its windows after this
+  double min_window_share = 0.5;    // of those windows collective makes the behaviour collective
+
+  bool described() const { return link_length > 0.0; }
+};
+
+// The robot's body as far as transfer and the ground truth need it (0 = not described).
+struct RobotPhysics {
+  double body_length = 0.0;          // length unit; the larger of length and width
+  double speed_unit_per_second = 0.0;  // how far, in length units, one speed unit moves in a second
+  double max_deceleration = 0.0;     // speed unit per second: how fast the robot can shed speed
+};
+
 struct PlatformDescription {
   std::string name;
   int agent_count = 0;
@@ -28,6 +51,8 @@ struct PlatformDescription {
   std::string length_unit;
   std::string speed_unit;
   std::array<ParamBounds, kParamCount> bounds{};
+  RobotPhysics physics{};
+  CollectiveCriteria collective{};
 
   const ParamBounds& bound(Param p) const { return bounds[static_cast<int>(p)]; }
   // Unit of a parameter: weights and probabilities are dimensionless.

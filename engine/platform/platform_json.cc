@@ -1,7 +1,9 @@
 #include "engine/platform/platform_json.h"
 
 #include <cmath>
+#include <initializer_list>
 #include <set>
+#include <utility>
 #include <sstream>
 
 namespace comot {
@@ -70,6 +72,38 @@ Status ParseBounds(const Json& bounds, PlatformDescription& platform) {
   return Status::Ok();
 }
 
+// Reads `fields` of the optional object `name` into the doubles they point at: all or none.
+Status ParseOptionalNumbers(const Json& value, const std::string& name,
+                            std::initializer_list<std::pair<const char*, double*>> fields) {
+  const auto it = value.find(name);
+  if (it == value.end()) return Status::Ok();
+  if (!it->is_object()) return Status::InvalidArgument(name + " must be an object");
+  for (const auto& [field, out] : fields) {
+    Result<double> number = Number(*it, field, name + ".");
+    if (!number.ok()) return number.status();
+    *out = *number;
+  }
+  return Status::Ok();
+}
+
+Status ParsePhysicsAndCriteria(const Json& value, PlatformDescription& platform) {
+  RobotPhysics& physics = platform.physics;
+  COMOT_RETURN_IF_ERROR(ParseOptionalNumbers(value, "physics",
+                                             {{"body_length", &physics.body_length},
+                                              {"speed_unit_per_second", &physics.speed_unit_per_second},
+                                              {"max_deceleration", &physics.max_deceleration}}));
+  CollectiveCriteria& c = platform.collective;
+  return ParseOptionalNumbers(value, "collective",
+                              {{"link_length", &c.link_length},
+                               {"min_group_share", &c.min_group_share},
+                               {"min_polarisation", &c.min_polarisation},
+                               {"min_spacing_bodies", &c.min_spacing_bodies},
+                               {"min_speed", &c.min_speed},
+                               {"contact_distance", &c.contact_distance},
+                               {"transient_seconds", &c.transient_seconds},
+                               {"min_window_share", &c.min_window_share}});
+}
+
 Result<PlatformDescription> ParseDescription(const Json& value) {
   if (!value.is_object()) return Status::InvalidArgument("a platform description must be a JSON object");
   PlatformDescription platform;
@@ -110,8 +144,40 @@ Result<PlatformDescription> ParseDescription(const Json& value) {
   Result<const Json*> bounds = Object(value, "bounds", "");
   if (!bounds.ok()) return bounds.status();
   COMOT_RETURN_IF_ERROR(ParseBounds(**bounds, platform));
+  COMOT_RETURN_IF_ERROR(ParsePhysicsAndCriteria(value, platform));
   COMOT_RETURN_IF_ERROR(ValidatePlatformDescription(platform));
   return platform;
+}
+
+Status NotNegative(const std::string& field, double value) {
+  if (std::isfinite(value) && value >= 0) return Status::Ok();
+  return Status::InvalidArgument(field + " must be finite and not negative, got " + Format(value));
+}
+
+Status Share(const std::string& field, double value) {
+  if (std::isfinite(value) && value >= 0 && value <= 1) return Status::Ok();
+  return Status::InvalidArgument(field + " must be within [0, 1], got " + Format(value));
+}
+
+// Physics and criteria are optional (0 = not described), but what is given must make sense.
+Status ValidatePhysicsAndCriteria(const PlatformDescription& platform) {
+  const RobotPhysics& p = platform.physics;
+  COMOT_RETURN_IF_ERROR(NotNegative("physics.body_length", p.body_length));
+  COMOT_RETURN_IF_ERROR(NotNegative("physics.speed_unit_per_second", p.speed_unit_per_second));
+  COMOT_RETURN_IF_ERROR(NotNegative("physics.max_deceleration", p.max_deceleration));
+  const CollectiveCriteria& c = platform.collective;
+  COMOT_RETURN_IF_ERROR(NotNegative("collective.link_length", c.link_length));
+  if (!c.described()) return Status::Ok();
+  if (p.body_length <= 0) {
+    return Status::InvalidArgument("collective criteria need physics.body_length (their spacing is in bodies)");
+  }
+  COMOT_RETURN_IF_ERROR(Share("collective.min_group_share", c.min_group_share));
+  COMOT_RETURN_IF_ERROR(Share("collective.min_polarisation", c.min_polarisation));
+  COMOT_RETURN_IF_ERROR(NotNegative("collective.min_spacing_bodies", c.min_spacing_bodies));
+  COMOT_RETURN_IF_ERROR(NotNegative("collective.min_speed", c.min_speed));
+  COMOT_RETURN_IF_ERROR(NotNegative("collective.contact_distance", c.contact_distance));
+  COMOT_RETURN_IF_ERROR(NotNegative("collective.transient_seconds", c.transient_seconds));
+  return Share("collective.min_window_share", c.min_window_share);
 }
 
 }  // namespace
@@ -142,7 +208,7 @@ Status ValidatePlatformDescription(const PlatformDescription& platform) {
       return Status::InvalidArgument(path + ": min " + Format(b.min) + " exceeds max " + Format(b.max));
     }
   }
-  return Status::Ok();
+  return ValidatePhysicsAndCriteria(platform);
 }
 
 nlohmann::ordered_json PlatformToJson(const PlatformDescription& platform) {
@@ -150,12 +216,30 @@ nlohmann::ordered_json PlatformToJson(const PlatformDescription& platform) {
   for (int i = 0; i < kParamCount; ++i) {
     bounds[std::string(kParamNames[i])] = {{"min", platform.bounds[i].min}, {"max", platform.bounds[i].max}};
   }
-  return {{"name", platform.name},
-          {"agent_count", platform.agent_count},
-          {"arena", {{"width", platform.arena_width}, {"height", platform.arena_height}}},
-          {"tick_seconds", platform.tick_seconds},
-          {"units", {{"length", platform.length_unit}, {"speed", platform.speed_unit}}},
-          {"bounds", std::move(bounds)}};
+  nlohmann::ordered_json out = {{"name", platform.name},
+                                {"agent_count", platform.agent_count},
+                                {"arena", {{"width", platform.arena_width}, {"height", platform.arena_height}}},
+                                {"tick_seconds", platform.tick_seconds},
+                                {"units", {{"length", platform.length_unit}, {"speed", platform.speed_unit}}},
+                                {"bounds", std::move(bounds)}};
+  const RobotPhysics& p = platform.physics;
+  if (p.body_length > 0 || p.speed_unit_per_second > 0 || p.max_deceleration > 0) {
+    out["physics"] = {{"body_length", p.body_length},
+                      {"speed_unit_per_second", p.speed_unit_per_second},
+                      {"max_deceleration", p.max_deceleration}};
+  }
+  const CollectiveCriteria& c = platform.collective;
+  if (c.described()) {
+    out["collective"] = {{"link_length", c.link_length},
+                         {"min_group_share", c.min_group_share},
+                         {"min_polarisation", c.min_polarisation},
+                         {"min_spacing_bodies", c.min_spacing_bodies},
+                         {"min_speed", c.min_speed},
+                         {"contact_distance", c.contact_distance},
+                         {"transient_seconds", c.transient_seconds},
+                         {"min_window_share", c.min_window_share}};
+  }
+  return out;
 }
 
 std::string PlatformToJsonText(const PlatformDescription& platform) { return PlatformToJson(platform).dump(); }

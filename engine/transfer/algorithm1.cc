@@ -38,7 +38,12 @@ double KullbackLeibler(const std::vector<double>& p, const std::vector<double>& 
 }
 
 bool IsDegenerate(TransferMode mode, const FeatureStatistics& target) {
-  return mode == TransferMode::kPaper ? std::fabs(target.mean) < 1e-12 : target.sd < 1e-12;
+  // Relative, and exact where it can be: the computed spread of a constant is rounding noise of the
+  // order of sqrt(ε) times its size (the Pioneer presets' Vmin 0.2 gets 4.6e-9), so an absolute
+  // threshold let R2B divide by noise.
+  constexpr double kRelative = 1e-6;
+  if (mode == TransferMode::kPaper) return !(std::fabs(target.mean) > kRelative * target.mean_abs);
+  return target.min == target.max || !(target.sd > kRelative * target.mean_abs);
 }
 
 Result<TransferMapping> BuildMapping(const DistributionSet& source, const DistributionSet& target,

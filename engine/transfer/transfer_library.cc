@@ -113,8 +113,13 @@ Result<TransferMapping> MappingFromJson(const Json& j, const std::string& where)
     if (!f.contains("source_stats") || !f.contains("target_stats")) return r.Fail("a feature mapping lacks its statistics");
     COMOT_RETURN_IF_ERROR(StatsFromJson(r, f["source_stats"], &fm.source_stats));
     COMOT_RETURN_IF_ERROR(StatsFromJson(r, f["target_stats"], &fm.target_stats));
-    if (fm.degenerate != IsDegenerate(m.options.mode, fm.target_stats)) {
-      return r.Fail("feature mapping " + std::to_string(fm.target) + " is marked degenerate against its statistics");
+    // A stored version keeps the flags it was built with: one built before IsDegenerate's relative
+    // test marked a near-constant feature as varying and still means what it meant. Only a varying
+    // mark that would divide by zero is refused.
+    const double divisor = m.options.mode == TransferMode::kPaper ? fm.target_stats.mean : fm.target_stats.sd;
+    if (!fm.degenerate && !(std::isfinite(divisor) && divisor != 0.0)) {
+      return r.Fail("feature mapping " + std::to_string(fm.target) +
+                    " is marked as varying but its statistics have nothing to divide by");
     }
     m.features.push_back(fm);
   }

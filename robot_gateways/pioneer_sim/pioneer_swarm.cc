@@ -59,7 +59,19 @@ PlatformDescription PioneerPlatform() {
           .length_unit = "m",
           .speed_unit = "m/s",
           //           Ws      Wa      Wc      Vmax        Vmin      Rs          Rc         Ra         Ps      Pc      Pa
-          .bounds = {{{0, 5}, {0, 5}, {0, 5}, {0.1, 1.2}, {0, 1.2}, {0.5, 5.0}, {1, 20}, {1, 20}, {0, 1}, {0, 1}, {0, 1}}}};
+          .bounds = {{{0, 5}, {0, 5}, {0, 5}, {0.1, 1.2}, {0, 1.2}, {0.5, 5.0}, {1, 20}, {1, 20}, {0, 1}, {0, 1}, {0, 1}}},
+          // The body is 0.485 × 0.381 m (../shared/docs/pioneer-3dx.md); speeds are m/s; the drive
+          // sheds speed at its 1 m/s² acceleration limit (differential_drive.h).
+          .physics = {.body_length = 0.485, .speed_unit_per_second = 1.0, .max_deceleration = 1.0},
+          // Links of 4 m (about eight bodies, twice the paper's presets' Ra = Rc = 2 m), six of eight
+          // robots in one group, 0.3 m/s (a quarter of the top speed); contact at 0.55 m between
+          // centres, a hand's breadth between bodies. Calibration: ground_truth_test and README.
+          .collective = {.link_length = 4.0,
+                         .min_group_share = 0.75,
+                         .min_polarisation = 0.8,
+                         .min_spacing_bodies = 1.5,
+                         .min_speed = 0.3,
+                         .contact_distance = 0.55}};
 }
 
 struct PioneerSwarm::Arena {
@@ -121,13 +133,20 @@ void PioneerSwarm::Reset(uint64_t seed) {
   frame_.Resize(n);
   headings_.assign(n, 0.0);
   const double c = kPlacementClearance;
+  const double w = description_.arena_width, h = description_.arena_height;
+  const double half = options_.start_area / 2.0;
+  const double x_low = options_.start_area > 0 ? std::max(c, w / 2 - half) : c;
+  const double x_high = options_.start_area > 0 ? std::min(w - c, w / 2 + half) : w - c;
+  const double y_low = options_.start_area > 0 ? std::max(c, h / 2 - half) : c;
+  const double y_high = options_.start_area > 0 ? std::min(h - c, h / 2 + half) : h - c;
   for (int i = 0; i < n; ++i) {
     double x = 0.0, y = 0.0;
     bool clear = false;
-    // Eight robots need a tiny fraction of the arena: rejection always ends within a few draws.
+    // Eight robots 1 m apart fill a third of a 4 × 4 m square at most: rejection ends within a few
+    // dozen draws.
     while (!clear) {
-      x = rng_.Uniform(c, description_.arena_width - c);
-      y = rng_.Uniform(c, description_.arena_height - c);
+      x = rng_.Uniform(x_low, x_high);
+      y = rng_.Uniform(y_low, y_high);
       clear = std::all_of(robots_.begin(), robots_.end(), [&](const auto& other) {
         const PioneerState s = other->State();
         return std::hypot(s.x - x, s.y - y) >= c;

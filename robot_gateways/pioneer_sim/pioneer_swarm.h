@@ -29,14 +29,26 @@ namespace comot {
 // sonar range; Rc, Ra ∈ [1, 20] m, from two robot lengths to the whole arena; probabilities [0, 1].
 PlatformDescription PioneerPlatform();
 
+// Where the robots start and how the walls push them: the deployment. Two are documented and
+// reported side by side (README, "Platforms"; docs/results.md):
+//  - the default, a lab deployment: the robots start in a 4 × 4 m square in the middle of the arena,
+//    as a lab sets its robots down together, and walls push softly from 5 m (at most 1 m/s, at
+//    contact). Spread over 20 × 20 m, eight robots with the paper's Ra = Rc = 2 m expect 0.22
+//    neighbours at the start (no neighbour in half the robot-ticks of PC1's first 30 s), and a hard
+//    push splits a formed group at every wall encounter; with this deployment the collective presets
+//    flock (issue 12's analysis; ground_truth_test measures it).
+//  - Spread(): the earlier one — anywhere in the arena 1 m from the walls, and a hard push from 2 m
+//    growing to three times the top speed, which outweighs any boid velocity from 1.3 m inwards.
 struct PioneerSwarmOptions {
   pioneer::DriveLimits drive;
+  // Side of the square, centred in the arena, the robots start in; 0 = the whole arena.
+  double start_area = 4.0;  // m
   // Sonar echoes from walls nearer than the margin push the robot away, with a speed that grows
-  // linearly from 0 at the margin to wall_gain at contact. The gain is three times the robot's top
-  // speed, so from two thirds of the margin (1.3 m) inwards the push outweighs any boid velocity and
-  // the robot turns back with room to brake, even with the swarm crowding in behind it.
-  double wall_margin = 2.0;  // m
-  double wall_gain = 3.6;    // m/s
+  // linearly from 0 at the margin to wall_gain at contact.
+  double wall_margin = 5.0;  // m
+  double wall_gain = 1.0;    // m/s
+
+  static PioneerSwarmOptions Spread() { return {.drive = {}, .start_area = 0.0, .wall_margin = 2.0, .wall_gain = 3.6}; }
 };
 
 class PioneerSwarm : public SwarmPlatform {
@@ -49,9 +61,9 @@ class PioneerSwarm : public SwarmPlatform {
   ~PioneerSwarm() override;
 
   const PlatformDescription& description() const override { return description_; }
-  // Rebuilds the world with the robots at random poses at least 1 m from the walls and from each
-  // other, random headings, at rest, and restarts the clock; placements and the boid rule's draws
-  // come from one Rng(seed).
+  // Rebuilds the world with the robots at random poses in the start area, at least 1 m from the walls
+  // and from each other, random headings, at rest, and restarts the clock; placements and the boid
+  // rule's draws come from one Rng(seed).
   void Reset(uint64_t seed) override;
   // Clamps `params` to the platform bounds and runs the boid controllers for `ticks` ticks.
   Trajectory Run(const SwarmParams& params, int ticks) override;

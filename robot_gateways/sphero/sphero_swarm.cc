@@ -21,7 +21,21 @@ PlatformDescription SpheroPlatform() {
           .length_unit = "cm",
           .speed_unit = "sphero speed unit (0-255)",
           //           Ws      Wa      Wc      Vmax       Vmin      Rs         Rc          Ra          Ps      Pc      Pa
-          .bounds = {{{0, 2}, {0, 2}, {0, 2}, {20, 255}, {0, 255}, {5, 100}, {10, 200}, {10, 200}, {0, 1}, {0, 1}, {0, 1}}}};
+          .bounds = {{{0, 2}, {0, 2}, {0, 2}, {20, 255}, {0, 255}, {5, 100}, {10, 200}, {10, 200}, {0, 1}, {0, 1}, {0, 1}}},
+          // A BOLT is a 7.3 cm ball; 255 speed units are its 2.25 m/s top speed. Its speed follows a
+          // command with τ = 0.30 s (sphero_bolt_model.h), so it stops within v·τ; a constant
+          // deceleration a stops within v²/2a, the same at the lab's 80 units for a = 80 / 2τ.
+          .physics = {.body_length = 7.3, .speed_unit_per_second = 225.0 / 255.0, .max_deceleration = 80.0 / 0.6},
+          // Links of 60 cm (about eight bodies, as on the Pioneer), all three robots in one group,
+          // 35 units (0.31 m/s); contact at 8.5 cm between centres. Spacing 1.2 bodies, not the
+          // Pioneer's 1.5: bumping shells are harmless, and the tight flocks of SC1–3 and SC6 (no
+          // separation, Ws ≤ 0.01) keep 1.4–2.0 bodies (ground_truth_test calibrates on the presets).
+          .collective = {.link_length = 60.0,
+                         .min_group_share = 1.0,
+                         .min_polarisation = 0.8,
+                         .min_spacing_bodies = 1.2,
+                         .min_speed = 35.0,
+                         .contact_distance = 8.5}};
 }
 
 SpheroSwarm::SpheroSwarm(SpheroSwarmOptions options) : description_(SpheroPlatform()), options_(options) {

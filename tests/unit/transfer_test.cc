@@ -90,6 +90,27 @@ TEST(Transfer, ZeroMeanAndConstantFeaturesGiveNoInfOrNaN) {
   EXPECT_TRUE(BuildMapping(source, target, {TransferMode::kPaper, SimilarFeature::kSameName})->features[0].degenerate);
 }
 
+// The Pioneer presets all have Vmin 0.2: its computed spread is rounding noise (4.6e-9 with twelve
+// presets), which an absolute threshold took for a spread that the robust mode divided by. Eq. 3
+// divides by the mean, which a constant has.
+TEST(Transfer, AConstantWithRoundingNoiseInItsSpreadIsDegenerate) {
+  std::vector<double> values;
+  for (int r = 0; r < 12; ++r) values.insert(values.end(), {0.1 * r, 0.2});
+  const FeatureTable target = Table({"v", "vmin"}, values);
+  const FeatureTable source = Table({"v", "vmin"}, {0, 1, 5, 3, 10, 5});
+  Result<TransferMapping> robust = BuildMapping(source, target, {TransferMode::kRobust, SimilarFeature::kSameName});
+  ASSERT_TRUE(robust.ok());
+  const FeatureStatistics& vmin = robust->features[1].target_stats;
+  ASSERT_GT(vmin.sd, 0.0);  // the noise this test is about
+  EXPECT_TRUE(robust->features[1].degenerate) << "sd " << vmin.sd;
+  EXPECT_DOUBLE_EQ(robust->Apply(1, 0.3), 3.0);  // any other Vmin maps to the source mean, not to ~1e7
+  EXPECT_FALSE(robust->features[0].degenerate);
+  Result<TransferMapping> paper = BuildMapping(source, target, {TransferMode::kPaper, SimilarFeature::kSameName});
+  ASSERT_TRUE(paper.ok());
+  EXPECT_FALSE(paper->features[1].degenerate);
+  EXPECT_NEAR(paper->Apply(1, 0.3), 0.3 * 3.0 / 0.2, 1e-9);
+}
+
 TEST(Transfer, RejectsMismatchedAndBadTables) {
   const FeatureTable source = Table({"a", "b"}, {1, 2, 3, 4});
   EXPECT_THAT(BuildMapping(source, Table({"a"}, {1, 2}), {}).status().message(),
