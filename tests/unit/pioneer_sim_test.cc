@@ -10,6 +10,7 @@
 #include "data/bundled_data.h"
 #include "engine/platform/platform_json.h"
 #include "engine/platform/presets.h"
+#include "engine/recognition/ground_truth.h"
 #include "robot_gateways/pioneer_sim/differential_drive.h"
 #include "robot_gateways/pioneer_sim/pioneer_swarm.h"
 
@@ -164,7 +165,7 @@ TEST(PioneerPlatform, TheBundledDescriptionIsThisOne) {
 }
 
 TEST(PioneerSwarm, ResetPlacesRobotsApartFromWallsAndEachOtherAtRest) {
-  PioneerSwarm swarm;
+  PioneerSwarm swarm(PioneerSwarmOptions::Spread());
   for (uint64_t seed = 0; seed < 20; ++seed) {
     swarm.Reset(seed);
     ASSERT_EQ(swarm.robot_count(), 8);
@@ -415,6 +416,39 @@ TEST_P(PresetRun, NoRobotLeavesTheArenaInTenMinutes) {
   EXPECT_GT(nearest_wall, 0.3);
   EXPECT_GT(speed, 0.1);
   for (int i = 0; i < swarm.robot_count(); ++i) EXPECT_GT(swarm.robot(i).Uprightness(), 0.95);
+}
+
+// The deployment decides whether the paper's Pioneer presets can flock at all (issue 12): judged by
+// the ground truth on 100-s runs, the lab deployment lets PC1 flock on every seed and keeps the
+// alignment-free PR4–6 random, while spread over the whole arena with the hard wall push (the earlier
+// deployment) not even PC1 does.
+TEST(PioneerDeployment, TheLabDeploymentLetsPC1FlockWhereTheSpreadOneCannot) {
+  GroundTruth judge = std::move(GroundTruth::For(PioneerPlatform())).value();
+  auto collective_runs = [&](const PioneerSwarmOptions& options, const char* name) {
+    PioneerSwarm swarm(options);
+    int collective = 0;
+    for (uint64_t seed = 1; seed <= 3; ++seed) {
+      swarm.Reset(seed);
+      collective += judge.JudgeBehaviour(swarm.Run(FindPreset(Presets(), "pioneer3dx", name)->params, 1000)).collective;
+    }
+    return collective;
+  };
+  EXPECT_EQ(collective_runs({}, "PC1"), 3);
+  for (const char* random : {"PR4", "PR5", "PR6"}) EXPECT_EQ(collective_runs({}, random), 0) << random;
+  EXPECT_EQ(collective_runs(PioneerSwarmOptions::Spread(), "PC1"), 0);
+}
+
+TEST(PioneerSwarm, TheLabDeploymentStartsTheRobotsInItsSquare) {
+  PioneerSwarm swarm;
+  for (uint64_t seed = 0; seed < 5; ++seed) {
+    swarm.Reset(seed);
+    for (int i = 0; i < swarm.robot_count(); ++i) {
+      EXPECT_GE(swarm.robot(i).State().x, 8.0 - 1e-9);
+      EXPECT_LE(swarm.robot(i).State().x, 12.0 + 1e-9);
+      EXPECT_GE(swarm.robot(i).State().y, 8.0 - 1e-9);
+      EXPECT_LE(swarm.robot(i).State().y, 12.0 + 1e-9);
+    }
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(PaperPresets, PresetRun,
