@@ -29,6 +29,7 @@ add_library(comot_engine STATIC
   recognition/window_scoring.cc
   transfer/algorithm1.cc
   transfer/feature_distribution.cc
+  transfer/grounded_configuration.cc
   transfer/library_growth.cc
   transfer/robot_data.cc
   transfer/robot_recognition.cc

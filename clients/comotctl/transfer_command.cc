@@ -21,8 +21,9 @@ struct LibraryFlags {
 
 void AddLibraryFlags(CLI::App* command, LibraryFlags& f) {
   command->add_option("--configuration", f.configuration,
-                      "How parameters cross: algorithm1 (the paper) or bounds (linear between the platforms' bounds)")
-      ->capture_default_str()->check(CLI::IsMember({"bounds", "algorithm1"}));
+                      "How parameters cross: algorithm1 (the paper), bounds (linear between the platforms' bounds) "
+                      "or grounded (physical similarity, then made feasible for the robot)")
+      ->capture_default_str()->check(CLI::IsMember({"algorithm1", "bounds", "grounded"}));
   command->add_option("--mode", f.mode, "paper (Eq. 3) or robust (location and scale, clamped)")
       ->capture_default_str()->check(CLI::IsMember({"paper", "robust"}));
   command->add_option("--selection", f.selection, "Similar feature S': same_name, min_kld or max_kld")

@@ -5,6 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/transfer/grounded_configuration.h"
+
 namespace comot {
 namespace {
 
@@ -180,12 +182,19 @@ TransferMapping BoundsMapping(const PlatformDescription& from, const PlatformDes
 }  // namespace
 
 std::string_view ConfigurationTransferName(ConfigurationTransfer c) {
-  return c == ConfigurationTransfer::kBounds ? "bounds" : "algorithm1";
+  switch (c) {
+    case ConfigurationTransfer::kBounds: return "bounds";
+    case ConfigurationTransfer::kGrounded: return "grounded";
+    case ConfigurationTransfer::kAlgorithm1: break;
+  }
+  return "algorithm1";
 }
 
 std::optional<ConfigurationTransfer> ConfigurationTransferFromName(std::string_view name) {
-  if (name == "bounds") return ConfigurationTransfer::kBounds;
-  if (name == "algorithm1") return ConfigurationTransfer::kAlgorithm1;
+  for (ConfigurationTransfer c :
+       {ConfigurationTransfer::kAlgorithm1, ConfigurationTransfer::kBounds, ConfigurationTransfer::kGrounded}) {
+    if (ConfigurationTransferName(c) == name) return c;
+  }
   return std::nullopt;
 }
 
@@ -204,7 +213,8 @@ SwarmParams TransferLibrary::ConfigToBoids(const SwarmParams& robot, const Platf
 }
 
 SwarmParams TransferLibrary::ConfigToRobot(const SwarmParams& boid, const PlatformDescription& robot) const {
-  return MapConfiguration(config_b2r, boid, robot);
+  const SwarmParams mapped = MapConfiguration(config_b2r, boid, robot);
+  return options.configuration == ConfigurationTransfer::kGrounded ? ProjectFeasible(robot, mapped) : mapped;
 }
 
 void TransferLibrary::FeaturesToBoids(double* rows, size_t n) const {
@@ -356,9 +366,16 @@ Result<TransferLibrary> BuildLibrary(const SourceStatistics& source, const Robot
   if (options.configuration == ConfigurationTransfer::kAlgorithm1) {
     directions.push_back({boid_configs, *robot_configs, &lib.config_r2b});
     directions.push_back({*robot_configs, boid_configs, &lib.config_b2r});
-  } else {
+  } else if (options.configuration == ConfigurationTransfer::kBounds) {
     lib.config_r2b = BoundsMapping(platform, boids);
     lib.config_b2r = BoundsMapping(boids, platform);
+  } else {
+    Result<TransferMapping> r2b = GroundedMapping(platform, boids);
+    if (!r2b.ok()) return r2b.status();
+    Result<TransferMapping> b2r = GroundedMapping(boids, platform);
+    if (!b2r.ok()) return b2r.status();
+    lib.config_r2b = std::move(*r2b);
+    lib.config_b2r = std::move(*b2r);
   }
   for (const Direction& d : directions) {
     Result<TransferMapping> m = BuildMapping(d.from, d.to, options.transfer);

@@ -38,8 +38,11 @@ std::optional<SourceBalance> BalanceFromName(std::string_view name);
 //    both sides uniform over their bounds): exact inverse and never degenerate, but blind to the
 //    platforms' different scales (swarm size, arena, spacing), so radii come out too small for three
 //    Spheros in a 2 m arena.
-enum class ConfigurationTransfer { kAlgorithm1, kBounds };
-std::string_view ConfigurationTransferName(ConfigurationTransfer c);  // "bounds" / "algorithm1"
+//  kGrounded: physical similarity between the platforms (neighbour density, the distance a speed
+//    unit covers per tick), then B2R's result projected onto what the robot's physics makes
+//    feasible (grounded_configuration.h). Needs no robot data and the robot's physics.
+enum class ConfigurationTransfer { kAlgorithm1, kBounds, kGrounded };
+std::string_view ConfigurationTransferName(ConfigurationTransfer c);  // "algorithm1" / "bounds" / "grounded"
 std::optional<ConfigurationTransfer> ConfigurationTransferFromName(std::string_view name);
 
 struct LibraryOptions {
@@ -70,7 +73,7 @@ struct TransferLibrary {
 
   // R2B of a robot configuration, clamped to the boid bounds (CoMoT's search space).
   SwarmParams ConfigToBoids(const SwarmParams& robot, const PlatformDescription& boids) const;
-  // B2R of a boid configuration, clamped to the robot's bounds.
+  // B2R of a boid configuration, clamped to the robot's bounds (and, with kGrounded, made feasible).
   SwarmParams ConfigToRobot(const SwarmParams& boid, const PlatformDescription& robot) const;
   // R2B of `n` rows of the library's view, in place.
   void FeaturesToBoids(double* rows, size_t n) const;
