@@ -15,8 +15,9 @@
 # Each file is mapped to its package with dpkg -S; a file no package owns (hand-installed, e.g.
 # under /usr/local) fails too. A package is allowed when it is in the recursive Depends/PreDepends
 # closure of DEBIAN_PACKAGES + DEBIAN_TEST_PACKAGES (from the Makefile) and of what a minimal Debian
-# 12 always has (Essential and Priority-required packages, plus make, git and ca-certificates,
-# which the README names as prerequisites).
+# 12 always has: Essential and Priority-required packages, apt (which make deps runs; a minimal
+# root file system records it as "important", this machine as "required"), and make, git and
+# ca-certificates, which the README names as prerequisites.
 set -uo pipefail
 export LC_ALL=C  # sort and join must agree on the order
 root=$(cd "$1" && pwd)
@@ -113,7 +114,7 @@ base=$(dpkg-query -W -f='${Package} ${Essential} ${Priority}\n' |
   awk '$2 == "yes" || $3 == "required" {print $1}')
 # shellcheck disable=SC2086
 apt-cache depends --recurse --no-recommends --no-suggests --no-conflicts --no-breaks \
-  --no-replaces --no-enhances $packages $base make git ca-certificates 2>/dev/null |
+  --no-replaces --no-enhances $packages $base apt make git ca-certificates 2>/dev/null |
   sed -n -e 's/^\([a-z0-9][a-z0-9.+-]*\)\(:[a-z0-9]*\)\?$/\1/p' \
          -e 's/^ *|\?\(Pre\)\?Depends: \([a-z0-9][a-z0-9.+-]*\)\(:[a-z0-9]*\)\?$/\2/p' |
   sort -u >"$work/allowed"
