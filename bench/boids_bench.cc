@@ -44,42 +44,30 @@ void NaiveStep(SwarmFrame& frame, const BoidArena& arena, const SwarmParams& par
   const double ra2 = params[Param::kRa] * params[Param::kRa];
   const double rac2 = std::max(rc2, ra2);
   for (size_t i = 0; i < n; ++i) {
-    double nac = 0, na = 0, nc = 0, ns = 0, ax = 0, ay = 0, cx = 0, cy = 0, sx = 0, sy = 0;
+    NeighbourSums sums;
     for (size_t j = 0; j < n; ++j) {
       if (j == i) continue;
       const double dx = frame.x[j] - frame.x[i];
       const double dy = frame.y[j] - frame.y[i];
       const double d2 = dx * dx + dy * dy;
-      if (d2 <= rac2) nac += 1;
+      if (d2 <= rac2) sums.nac += 1;
       if (d2 <= ra2) {
-        na += 1;
-        ax += frame.vx[j];
-        ay += frame.vy[j];
+        sums.na += 1;
+        sums.ax += frame.vx[j];
+        sums.ay += frame.vy[j];
       }
       if (d2 <= rc2) {
-        nc += 1;
-        cx += dx;
-        cy += dy;
+        sums.nc += 1;
+        sums.cx += dx;
+        sums.cy += dy;
       }
       if (d2 <= rs2) {
-        ns += 1;
-        sx += dx;
-        sy += dy;
+        sums.ns += 1;
+        sums.sx += dx;
+        sums.sy += dy;
       }
     }
-    double* row = features.data() + i * kRawFeatureCount;
-    row[kX] = frame.x[i];
-    row[kY] = frame.y[i];
-    row[kVx] = frame.vx[i];
-    row[kVy] = frame.vy[i];
-    row[kAx] = na > 0 ? ax / na : 0.0;
-    row[kAy] = na > 0 ? ay / na : 0.0;
-    row[kSx] = ns > 0 ? -sx / ns : 0.0;
-    row[kSy] = ns > 0 ? -sy / ns : 0.0;
-    row[kCx] = nc > 0 ? cx / nc : 0.0;
-    row[kCy] = nc > 0 ? cy / nc : 0.0;
-    row[kNAC] = nac;
-    row[kNS] = ns;
+    WriteFeatureRow(sums, frame.x[i], frame.y[i], frame.vx[i], frame.vy[i], features.data() + i * kRawFeatureCount);
   }
   for (size_t i = 0; i < n; ++i) {
     Velocity v = DesiredVelocity(features.data() + i * kRawFeatureCount, params, rng);

@@ -10,11 +10,6 @@ struct SquaredRadii {
   double separation, cohesion, alignment, alignment_or_cohesion;
 };
 
-struct NeighbourSums {
-  double nac = 0, na = 0, nc = 0, ns = 0;
-  double ax = 0, ay = 0, cx = 0, cy = 0, sx = 0, sy = 0;
-};
-
 // GCC/Clang vector extensions: two doubles at a time (SSE2, the x86-64 baseline).
 using Lanes = double __attribute__((vector_size(16)));
 using LaneMask = long long __attribute__((vector_size(16)));
@@ -133,30 +128,31 @@ void FeatureExtractor::Compute(const SwarmFrame& frame, const NeighbourRadii& ra
     grid_.ForEachCandidateRange(px, py, [&](int first, int last) {
       AccumulateRange(sorted_, first, last, px, py, squared, sums);
     });
-    double nac = sums.nac, na = sums.na, nc = sums.nc, ns = sums.ns;
-    double ax = sums.ax, ay = sums.ay, cx = sums.cx, cy = sums.cy, sx = sums.sx, sy = sums.sy;
     // Remove the agent itself (its offsets dx, dy are exactly zero).
-    nac -= 1.0;
-    na -= 1.0;
-    nc -= 1.0;
-    ns -= 1.0;
-    ax -= vx[slot];
-    ay -= vy[slot];
-    double* row = out->data() + static_cast<size_t>(order[slot]) * kRawFeatureCount;
-    row[kX] = px;
-    row[kY] = py;
-    row[kVx] = vx[slot];
-    row[kVy] = vy[slot];
-    // Offsets are summed relative to p, so centroid − p is their mean and p − centroid its negation.
-    row[kAx] = na > 0 ? ax / na : 0.0;
-    row[kAy] = na > 0 ? ay / na : 0.0;
-    row[kSx] = ns > 0 ? -sx / ns : 0.0;
-    row[kSy] = ns > 0 ? -sy / ns : 0.0;
-    row[kCx] = nc > 0 ? cx / nc : 0.0;
-    row[kCy] = nc > 0 ? cy / nc : 0.0;
-    row[kNAC] = nac;
-    row[kNS] = ns;
+    sums.nac -= 1.0;
+    sums.na -= 1.0;
+    sums.nc -= 1.0;
+    sums.ns -= 1.0;
+    sums.ax -= vx[slot];
+    sums.ay -= vy[slot];
+    WriteFeatureRow(sums, px, py, vx[slot], vy[slot], out->data() + static_cast<size_t>(order[slot]) * kRawFeatureCount);
   }
+}
+
+void WriteFeatureRow(const NeighbourSums& sums, double px, double py, double vx, double vy, double* row) {
+  row[kX] = px;
+  row[kY] = py;
+  row[kVx] = vx;
+  row[kVy] = vy;
+  // Offsets are summed relative to p, so centroid − p is their mean and p − centroid its negation.
+  row[kAx] = sums.na > 0 ? sums.ax / sums.na : 0.0;
+  row[kAy] = sums.na > 0 ? sums.ay / sums.na : 0.0;
+  row[kSx] = sums.ns > 0 ? -sums.sx / sums.ns : 0.0;
+  row[kSy] = sums.ns > 0 ? -sums.sy / sums.ns : 0.0;
+  row[kCx] = sums.nc > 0 ? sums.cx / sums.nc : 0.0;
+  row[kCy] = sums.nc > 0 ? sums.cy / sums.nc : 0.0;
+  row[kNAC] = sums.nac;
+  row[kNS] = sums.ns;
 }
 
 }  // namespace comot

@@ -44,6 +44,18 @@ struct NeighbourRadii {
 };
 NeighbourRadii RadiiOf(const SwarmParams& params);
 
+// What an agent's neighbourhoods add up to, the agent itself excluded: counts within max(Ra, Rc)
+// (nac), Ra, Rc and Rs, the neighbours' summed velocities within Ra (a), and their summed offsets
+// from the agent within Rc (c) and Rs (s).
+struct NeighbourSums {
+  double nac = 0, na = 0, nc = 0, ns = 0;
+  double ax = 0, ay = 0, cx = 0, cy = 0, sx = 0, sy = 0;
+};
+
+// The agent's row of the 12 features from its state and its sums (DESIGN §3.1: A the mean velocity,
+// C centroid − p, S p − centroid, each 0 for an empty neighbourhood).
+void WriteFeatureRow(const NeighbourSums& sums, double px, double py, double vx, double vy, double* row);
+
 // Keeps its neighbour grid between calls so steady-state computation does not allocate.
 class FeatureExtractor {
  public:

@@ -186,6 +186,10 @@ void JobRunner::RunGrowth(GrowthPlan& plan, Worker& worker) {
   spec.ticks_per_behaviour = plan.ticks;
   spec.max_iterations = plan.request.max_steps;
   spec.seed = plan.request.seed;
+  // The paper's unverified loop until the store can label a tuned behaviour after its run: the job
+  // files each run under a behaviour stored as collective before its RunJob goes out (issue 12).
+  spec.verification = GrowthVerification::kNone;
+  spec.explore_every = 0;
   const TunerFactory comot = [&](uint64_t) { return std::make_unique<ComotTuner>(artefacts_.policy); };
   const Result<GrowthResult> grown =
       !drawn.ok() ? Result<GrowthResult>(drawn)

@@ -1,6 +1,7 @@
 // Transfer libraries end to end on small data: boid source statistics from a small generated data
 // set, robot data from the Sphero simulation, libraries in both modes, serialisation, growth.
 #include <cmath>
+#include <cstdio>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -217,6 +218,8 @@ TEST(LibraryGrowth, TheIterativeLoopTerminatesBalancedAndStoresEveryVersion) {
   ASSERT_TRUE(initial.ok());
   GrowthSpec spec;
   spec.ticks_per_behaviour = 40;
+  spec.verification = GrowthVerification::kNone;  // the paper's loop: every tuned behaviour is collective
+  spec.explore_every = 0;
   std::vector<int> stored;
   std::vector<int> collective_counts;
   const TunerFactory comot = [&](uint64_t) { return std::make_unique<ComotTuner>(policy); };
@@ -251,6 +254,54 @@ TEST(LibraryGrowth, TheIterativeLoopTerminatesBalancedAndStoresEveryVersion) {
                                                });
   EXPECT_EQ(cancelled.status().code(), Status::Code::kCancelled);
   EXPECT_EQ(calls, 2);
+}
+
+// Verified growth: every tuned behaviour is judged by the ground truth on its run and added as
+// collective only if it passes; every third iteration explores from a uniform draw.
+TEST(LibraryGrowth, VerifiedGrowthAddsOnlyWhatTheGroundTruthCallsCollective) {
+  const KnowledgeBase& kb = BundledKb();
+  const ComotPolicy policy = *ComotPolicy::FromJson(embedded::PolicyJson(), kb, BoidPlatform());
+  const RunOnPlatform run = SpheroRunner();
+  Result<RobotDataset> initial = RecordPresets(SpheroPresets("random"), run, 120);
+  ASSERT_TRUE(initial.ok());
+  GrowthSpec spec;
+  spec.library.configuration = ConfigurationTransfer::kGrounded;
+  spec.ticks_per_behaviour = 400;  // 100 s: 36 windows after the 10 s transient
+  const TunerFactory comot = [&](uint64_t) { return std::make_unique<ComotTuner>(policy); };
+  int accepted = 0;
+  Result<GrowthResult> grown = GrowLibrary(
+      SmallSource(), *initial, Sphero(), run, comot, kb, spec, [&](const GrowthIteration& it, const RobotDataset& data) {
+        if (it.iteration == 0) return Status::Ok();
+        const RobotBehaviour& added = data.behaviours.back();
+        EXPECT_EQ(added.collective, it.added_as_collective);
+        EXPECT_EQ(it.added_as_collective, it.ground_truth_share >= Sphero().collective.min_window_share);
+        EXPECT_EQ(it.explored, it.iteration % 3 == 0) << it.iteration;
+        EXPECT_EQ(it.tuned_from == "uniform draw", it.explored);
+        accepted += it.added_as_collective ? 1 : 0;
+        EXPECT_EQ(it.library.collective_behaviours, accepted);
+        return Status::Ok();
+      });
+  ASSERT_TRUE(grown.ok()) << grown.status().message();
+  std::printf("verified growth: %d iterations, %d rejected, stop: %s\n", grown->iterations, grown->rejected,
+              std::string(GrowthStopName(grown->stop)).c_str());
+  EXPECT_EQ(grown->data.collective_count(), accepted);
+  EXPECT_EQ(grown->rejected, grown->iterations - accepted);
+  EXPECT_TRUE(grown->balanced) << grown->iterations << " iterations, " << grown->rejected << " rejected";
+  EXPECT_EQ(grown->stop, GrowthStop::kBalanced);
+  EXPECT_LE(grown->iterations, 24);
+}
+
+TEST(LibraryGrowth, VerificationNeedsThePlatformsCriteria) {
+  PlatformDescription bare = Sphero();
+  bare.collective = {};
+  Result<RobotDataset> initial = RecordPresets(SpheroPresets("random"), SpheroRunner(), 40);
+  ASSERT_TRUE(initial.ok());
+  const ComotPolicy policy = *ComotPolicy::FromJson(embedded::PolicyJson(), BundledKb(), BoidPlatform());
+  const TunerFactory comot = [&](uint64_t) { return std::make_unique<ComotTuner>(policy); };
+  Result<GrowthResult> grown = GrowLibrary(SmallSource(), *initial, bare, SpheroRunner(), comot, BundledKb(), {},
+                                           [](const GrowthIteration&, const RobotDataset&) { return Status::Ok(); });
+  EXPECT_EQ(grown.status().code(), Status::Code::kFailedPrecondition);
+  EXPECT_THAT(grown.status().message(), HasSubstr("describes no collective criteria"));
 }
 
 TEST(LibraryGrowth, NeedsRandomBehavioursToStartFrom) {
