@@ -61,6 +61,10 @@ TEST_F(ApiTest, ReadsAnswerTheSameOverGrpcAndHttp) {
     const grpc::Status status = library_->GetPlatform(Context().get(), request, &response);
     EXPECT_EQ(response.description().agent_count(), 8u);
     EXPECT_EQ(response.behaviours().random(), 6u);
+    // The body and the ground truth's criteria travel with the description.
+    EXPECT_EQ(response.description().physics().body_length(), 0.485);
+    EXPECT_EQ(response.description().collective().link_length(), 4.0);
+    EXPECT_EQ(response.description().collective().min_group_share(), 0.75);
     ExpectSameAnswer(status, response, Http("GET", "/v1/platforms/pioneer3dx"));
   }
   {
@@ -171,6 +175,8 @@ TEST_F(ApiTest, MutationsAnswerTheSameOverGrpcAndHttp) {
     v1::Platform stored;
     ExpectSameAnswer(library_->GetPlatform(Context().get(), get, &stored), stored, created);
     EXPECT_EQ(stored.behaviours().random() + stored.behaviours().collective(), 0u);
+    EXPECT_EQ(stored.description().collective().link_length(), 60.0);  // kept as created
+    EXPECT_EQ(stored.description().physics().max_deceleration(), sphero.description().physics().max_deceleration());
 
     request.mutable_description()->set_name("sphero-lab3");
     v1::Platform by_grpc;

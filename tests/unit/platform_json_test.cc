@@ -36,6 +36,29 @@ TEST(PlatformJson, RoundTripsExactly) {
   EXPECT_EQ(PlatformToJsonText(*parsed), text);
 }
 
+TEST(PlatformJson, PhysicsAndCriteriaAreOptionalButCheckedWhenGiven) {
+  nlohmann::json bare = nlohmann::json::parse(PlatformToJsonText(SpheroPlatform()));
+  ASSERT_TRUE(bare.contains("physics") && bare.contains("collective"));
+  bare.erase("physics");
+  bare.erase("collective");
+  Result<PlatformDescription> parsed = PlatformFromJson(bare);
+  ASSERT_TRUE(parsed.ok()) << parsed.status().message();
+  EXPECT_FALSE(parsed->collective.described());
+  EXPECT_EQ(parsed->physics.body_length, 0.0);
+  EXPECT_FALSE(PlatformToJson(*parsed).contains("collective"));
+
+  EXPECT_THAT(RejectionOf([](nlohmann::json& j) { j["physics"].erase("max_deceleration"); }).message(),
+              HasSubstr("physics.max_deceleration is missing"));
+  EXPECT_THAT(RejectionOf([](nlohmann::json& j) { j["physics"]["body_length"] = -1; }).message(),
+              HasSubstr("physics.body_length must be finite and not negative"));
+  EXPECT_THAT(RejectionOf([](nlohmann::json& j) { j["physics"]["body_length"] = 0; }).message(),
+              HasSubstr("collective criteria need physics.body_length"));
+  EXPECT_THAT(RejectionOf([](nlohmann::json& j) { j["collective"]["min_group_share"] = 1.5; }).message(),
+              HasSubstr("collective.min_group_share must be within [0, 1], got 1.5"));
+  EXPECT_THAT(RejectionOf([](nlohmann::json& j) { j["collective"] = 3; }).message(),
+              HasSubstr("collective must be an object"));
+}
+
 TEST(PlatformJson, BoundsAreKeyedByParameterNameInAnyCase) {
   Result<PlatformDescription> parsed = PlatformFromJson(nlohmann::json::parse(R"({
     "name": "tiny", "agent_count": 2, "arena": {"width": 1, "height": 2}, "tick_seconds": 0.5,
