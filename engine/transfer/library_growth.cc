@@ -10,11 +10,21 @@
 
 namespace comot {
 
+namespace {
+
+// A run that reported nothing cannot be a behaviour.
+Status CheckReported(const Result<Trajectory>& trajectory, const std::string& name) {
+  if (!trajectory.ok()) return trajectory.status();
+  if (trajectory->frames.empty()) return Status::FailedPrecondition("behaviour '" + name + "': the run reported no frames");
+  return Status::Ok();
+}
+
+}  // namespace
+
 Result<RobotBehaviour> RecordBehaviour(const RunOnPlatform& run, std::string name, const SwarmParams& params,
                                        bool collective, int ticks) {
   Result<Trajectory> trajectory = run(params, ticks);
-  if (!trajectory.ok()) return trajectory.status();
-  if (trajectory->frames.empty()) return Status::FailedPrecondition("behaviour '" + name + "': the run reported no frames");
+  COMOT_RETURN_IF_ERROR(CheckReported(trajectory, name));
   return RobotBehaviour{std::move(name), collective, params, TrajectoryFeatures(*trajectory, params)};
 }
 
@@ -84,8 +94,7 @@ Result<GrowthResult> GrowLibrary(const SourceStatistics& source, RobotDataset in
     it.tuning = TuneRobot(&*library, robot, start, *tuner, kb, spec.tuning, Rng::Derive(spec.seed, 2 * it.iteration + 1).Next());
     const std::string name = "tuned:" + it.tuned_from + "#" + std::to_string(it.iteration);
     Result<Trajectory> trajectory = run(name, it.tuning.robot_chosen, spec.ticks_per_behaviour);
-    if (!trajectory.ok()) return trajectory.status();
-    if (trajectory->frames.empty()) return Status::FailedPrecondition("behaviour '" + name + "': the run reported no frames");
+    COMOT_RETURN_IF_ERROR(CheckReported(trajectory, name));
     if (judge) {
       const BehaviourVerdict verdict = judge->JudgeBehaviour(*trajectory);
       it.ground_truth_share = verdict.collective_share();
