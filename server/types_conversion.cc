@@ -36,6 +36,27 @@ void ToProto(const SwarmParams& params, v1::SwarmParams* out) {
   }
 }
 
+namespace {
+
+// RobotPhysics and CollectiveCriteria cross by the field names the messages share with them.
+template <typename T, size_t N>
+void NumbersFromProto(const google::protobuf::Message& message, const std::array<NamedField<T>, N>& fields, T& out) {
+  const google::protobuf::Reflection* reflection = message.GetReflection();
+  for (const auto& [name, member] : fields) {
+    out.*member = reflection->GetDouble(message, message.GetDescriptor()->FindFieldByName(std::string(name)));
+  }
+}
+
+template <typename T, size_t N>
+void NumbersToProto(const std::array<NamedField<T>, N>& fields, const T& in, google::protobuf::Message* message) {
+  const google::protobuf::Reflection* reflection = message->GetReflection();
+  for (const auto& [name, member] : fields) {
+    reflection->SetDouble(message, message->GetDescriptor()->FindFieldByName(std::string(name)), in.*member);
+  }
+}
+
+}  // namespace
+
 Result<PlatformDescription> DescriptionFromProto(const v1::PlatformDescription& description, std::string_view field) {
   PlatformDescription out;
   out.name = description.name();
@@ -54,13 +75,8 @@ Result<PlatformDescription> DescriptionFromProto(const v1::PlatformDescription& 
     const auto& bound = static_cast<const v1::ParamBounds&>(reflection->GetMessage(bounds, f));
     out.bounds[p] = {bound.min(), bound.max()};
   }
-  const v1::RobotPhysics& physics = description.physics();
-  out.physics = {physics.body_length(), physics.speed_unit_per_second(), physics.max_deceleration()};
-  if (description.has_collective()) {
-    const v1::CollectiveCriteria& c = description.collective();
-    out.collective = {c.link_length(),      c.min_group_share(),   c.min_polarisation(), c.min_spacing_bodies(),
-                      c.min_speed(),        c.contact_distance(),  c.transient_seconds(), c.min_window_share()};
-  }
+  NumbersFromProto(description.physics(), kRobotPhysicsFields, out.physics);
+  if (description.has_collective()) NumbersFromProto(description.collective(), kCollectiveCriteriaFields, out.collective);
   return out;
 }
 
@@ -79,23 +95,9 @@ void ToProto(const PlatformDescription& description, v1::PlatformDescription* ou
     bound->set_min(description.bounds[p].min);
     bound->set_max(description.bounds[p].max);
   }
-  const RobotPhysics& physics = description.physics;
-  if (physics.body_length > 0 || physics.speed_unit_per_second > 0 || physics.max_deceleration > 0) {
-    out->mutable_physics()->set_body_length(physics.body_length);
-    out->mutable_physics()->set_speed_unit_per_second(physics.speed_unit_per_second);
-    out->mutable_physics()->set_max_deceleration(physics.max_deceleration);
-  }
-  const CollectiveCriteria& c = description.collective;
-  if (c.described()) {
-    v1::CollectiveCriteria* criteria = out->mutable_collective();
-    criteria->set_link_length(c.link_length);
-    criteria->set_min_group_share(c.min_group_share);
-    criteria->set_min_polarisation(c.min_polarisation);
-    criteria->set_min_spacing_bodies(c.min_spacing_bodies);
-    criteria->set_min_speed(c.min_speed);
-    criteria->set_contact_distance(c.contact_distance);
-    criteria->set_transient_seconds(c.transient_seconds);
-    criteria->set_min_window_share(c.min_window_share);
+  if (description.physics.described()) NumbersToProto(kRobotPhysicsFields, description.physics, out->mutable_physics());
+  if (description.collective.described()) {
+    NumbersToProto(kCollectiveCriteriaFields, description.collective, out->mutable_collective());
   }
 }
 

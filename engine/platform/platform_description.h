@@ -5,6 +5,7 @@
 #include <array>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include "engine/common/status.h"
 #include "engine/platform/swarm_params.h"
@@ -38,7 +39,29 @@ struct RobotPhysics {
   double body_length = 0.0;          // length unit; the larger of length and width
   double speed_unit_per_second = 0.0;  // how far, in length units, one speed unit moves in a second
   double max_deceleration = 0.0;     // speed unit per second: how fast the robot can shed speed
+
+  bool described() const { return body_length > 0.0 || speed_unit_per_second > 0.0 || max_deceleration > 0.0; }
 };
+
+// The fields of RobotPhysics and CollectiveCriteria by the names every format uses (the JSON
+// description and the comot.v1 messages), so each format reads and writes them from one list.
+template <typename T>
+using NamedField = std::pair<std::string_view, double T::*>;
+inline constexpr std::array<NamedField<RobotPhysics>, 3> kRobotPhysicsFields = {{
+    {"body_length", &RobotPhysics::body_length},
+    {"speed_unit_per_second", &RobotPhysics::speed_unit_per_second},
+    {"max_deceleration", &RobotPhysics::max_deceleration},
+}};
+inline constexpr std::array<NamedField<CollectiveCriteria>, 8> kCollectiveCriteriaFields = {{
+    {"link_length", &CollectiveCriteria::link_length},
+    {"min_group_share", &CollectiveCriteria::min_group_share},
+    {"min_polarisation", &CollectiveCriteria::min_polarisation},
+    {"min_spacing_bodies", &CollectiveCriteria::min_spacing_bodies},
+    {"min_speed", &CollectiveCriteria::min_speed},
+    {"contact_distance", &CollectiveCriteria::contact_distance},
+    {"transient_seconds", &CollectiveCriteria::transient_seconds},
+    {"min_window_share", &CollectiveCriteria::min_window_share},
+}};
 
 struct PlatformDescription {
   std::string name;

@@ -1,7 +1,6 @@
 #include "engine/platform/platform_json.h"
 
 #include <cmath>
-#include <initializer_list>
 #include <set>
 #include <utility>
 #include <sstream>
@@ -72,36 +71,26 @@ Status ParseBounds(const Json& bounds, PlatformDescription& platform) {
   return Status::Ok();
 }
 
-// Reads `fields` of the optional object `name` into the doubles they point at: all or none.
+// Reads the optional object `name` into `out`, field by field from `fields`: all or none.
+template <typename T, size_t N>
 Status ParseOptionalNumbers(const Json& value, const std::string& name,
-                            std::initializer_list<std::pair<const char*, double*>> fields) {
+                            const std::array<NamedField<T>, N>& fields, T& out) {
   const auto it = value.find(name);
   if (it == value.end()) return Status::Ok();
   if (!it->is_object()) return Status::InvalidArgument(name + " must be an object");
-  for (const auto& [field, out] : fields) {
-    Result<double> number = Number(*it, field, name + ".");
+  for (const auto& [field, member] : fields) {
+    Result<double> number = Number(*it, std::string(field), name + ".");
     if (!number.ok()) return number.status();
-    *out = *number;
+    out.*member = *number;
   }
   return Status::Ok();
 }
 
-Status ParsePhysicsAndCriteria(const Json& value, PlatformDescription& platform) {
-  RobotPhysics& physics = platform.physics;
-  COMOT_RETURN_IF_ERROR(ParseOptionalNumbers(value, "physics",
-                                             {{"body_length", &physics.body_length},
-                                              {"speed_unit_per_second", &physics.speed_unit_per_second},
-                                              {"max_deceleration", &physics.max_deceleration}}));
-  CollectiveCriteria& c = platform.collective;
-  return ParseOptionalNumbers(value, "collective",
-                              {{"link_length", &c.link_length},
-                               {"min_group_share", &c.min_group_share},
-                               {"min_polarisation", &c.min_polarisation},
-                               {"min_spacing_bodies", &c.min_spacing_bodies},
-                               {"min_speed", &c.min_speed},
-                               {"contact_distance", &c.contact_distance},
-                               {"transient_seconds", &c.transient_seconds},
-                               {"min_window_share", &c.min_window_share}});
+template <typename T, size_t N>
+nlohmann::ordered_json NumbersToJson(const std::array<NamedField<T>, N>& fields, const T& in) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::object();
+  for (const auto& [field, member] : fields) out[std::string(field)] = in.*member;
+  return out;
 }
 
 Result<PlatformDescription> ParseDescription(const Json& value) {
@@ -144,7 +133,8 @@ Result<PlatformDescription> ParseDescription(const Json& value) {
   Result<const Json*> bounds = Object(value, "bounds", "");
   if (!bounds.ok()) return bounds.status();
   COMOT_RETURN_IF_ERROR(ParseBounds(**bounds, platform));
-  COMOT_RETURN_IF_ERROR(ParsePhysicsAndCriteria(value, platform));
+  COMOT_RETURN_IF_ERROR(ParseOptionalNumbers(value, "physics", kRobotPhysicsFields, platform.physics));
+  COMOT_RETURN_IF_ERROR(ParseOptionalNumbers(value, "collective", kCollectiveCriteriaFields, platform.collective));
   COMOT_RETURN_IF_ERROR(ValidatePlatformDescription(platform));
   return platform;
 }
@@ -222,23 +212,8 @@ nlohmann::ordered_json PlatformToJson(const PlatformDescription& platform) {
                                 {"tick_seconds", platform.tick_seconds},
                                 {"units", {{"length", platform.length_unit}, {"speed", platform.speed_unit}}},
                                 {"bounds", std::move(bounds)}};
-  const RobotPhysics& p = platform.physics;
-  if (p.body_length > 0 || p.speed_unit_per_second > 0 || p.max_deceleration > 0) {
-    out["physics"] = {{"body_length", p.body_length},
-                      {"speed_unit_per_second", p.speed_unit_per_second},
-                      {"max_deceleration", p.max_deceleration}};
-  }
-  const CollectiveCriteria& c = platform.collective;
-  if (c.described()) {
-    out["collective"] = {{"link_length", c.link_length},
-                         {"min_group_share", c.min_group_share},
-                         {"min_polarisation", c.min_polarisation},
-                         {"min_spacing_bodies", c.min_spacing_bodies},
-                         {"min_speed", c.min_speed},
-                         {"contact_distance", c.contact_distance},
-                         {"transient_seconds", c.transient_seconds},
-                         {"min_window_share", c.min_window_share}};
-  }
+  if (platform.physics.described()) out["physics"] = NumbersToJson(kRobotPhysicsFields, platform.physics);
+  if (platform.collective.described()) out["collective"] = NumbersToJson(kCollectiveCriteriaFields, platform.collective);
   return out;
 }
 

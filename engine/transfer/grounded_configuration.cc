@@ -73,11 +73,11 @@ SwarmParams ProjectFeasible(const PlatformDescription& robot, SwarmParams params
     vmax_feasible = std::min(vmax_feasible, std::sqrt(2.0 * physics.max_deceleration * (rs_max - physics.body_length) /
                                                       physics.speed_unit_per_second));
   }
-  params[Param::kVmax] = std::max(robot.bound(Param::kVmax).min, std::min(params[Param::kVmax], vmax_feasible));
   // A flock that may stop cannot hold its shape, and one slower than the platform's own notion of
   // moving (collective.min_speed) is parked whatever its order.
   const double moving = 1.2 * robot.collective.min_speed;
-  params[Param::kVmax] = std::max(params[Param::kVmax], std::min(moving, vmax_feasible));
+  const double vmax_floor = std::max(robot.bound(Param::kVmax).min, std::min(moving, vmax_feasible));
+  params[Param::kVmax] = std::max(vmax_floor, std::min(params[Param::kVmax], vmax_feasible));
   const double vmax = params[Param::kVmax];
   params[Param::kVmin] = std::min(vmax, std::max({params[Param::kVmin], 0.5 * vmax, moving}));
   if (stops) {

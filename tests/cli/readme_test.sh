@@ -74,22 +74,22 @@ help_of() {  # help_of WORDS...: the help text, or a failure counted
 }
 subcommands_of() { help_of "$@" | awk '/^SUBCOMMANDS:|^Subcommands:/ {on = 1; next} on && /^ +[a-z]/ {print $1}'; }
 
+# The command gathered so far (its line and continuation lines) is checked when the next one starts.
+flush() { [[ -z $current ]] || check_flags "$current" "$(help_of $words)"; current=; }
 commands=0
 current=
 while IFS= read -r raw; do
   text=$(sed -E 's/ {2,}.*$//' <<<"${raw#"${raw%%[! ]*}"}")  # trimmed, description cut off
   if [[ $raw =~ ^\ {30} ]]; then continue  # the description column
   elif [[ $raw == "comotctl server ..."* ]]; then
-    [[ -n $current ]] && check_flags "$current" "$(help_of $words)"
-    current=
+    flush
   elif [[ $raw == comotctl\ * ]]; then
-    [[ -n $current ]] && check_flags "$current" "$(help_of $words)"
+    flush
     current=$text
     words=$(awk '{for (i = 2; i <= NF; ++i) { if ($i !~ /^[a-z][a-z0-9_-]*$/) break; printf "%s ", $i }}' <<<"$text")
     commands=$((commands + 1))
   elif [[ $raw =~ ^\ \ [a-z] ]]; then  # a server subcommand line: GROUP alt | alt | ...
-    [[ -n $current ]] && check_flags "$current" "$(help_of $words)"
-    current=
+    flush
     group=$(awk '{print $1}' <<<"$text")
     [[ $group == telemetry ]] && group="telemetry upload"
     known=$(subcommands_of server $group)
@@ -110,7 +110,7 @@ while IFS= read -r raw; do
     current+=" $text"  # a continuation line of the command above
   fi
 done <<<"$listing"
-[[ -n $current ]] && check_flags "$current" "$(help_of $words)"
+flush
 echo "checked $commands listed commands"
 [[ $commands -ge 20 ]] || { echo "FAIL listing: only $commands commands found"; failures=$((failures + 1)); }
 
