@@ -324,6 +324,20 @@ TEST_F(ApiTest, InvalidArgumentNamesTheFieldOnBothFrontEnds) {
   EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_THAT(status.error_message(), HasSubstr("view: 'raw13' is not one of"));
   ExpectSameAnswer(status, version, Http("POST", "/v1/platforms/spherobolt/libraries:rebuild", Body(rebuild)));
+  rebuild.set_view("");
+  rebuild.set_configuration("affine");
+  status = library_->RebuildLibrary(Context().get(), rebuild, &version);
+  EXPECT_THAT(status.error_message(), HasSubstr("configuration: 'affine' is not one of grounded, algorithm1, bounds"));
+  ExpectSameAnswer(status, version, Http("POST", "/v1/platforms/spherobolt/libraries:rebuild", Body(rebuild)));
+
+  v1::GrowLibraryRequest grow;
+  grow.set_platform(std::string(kSphero));
+  grow.set_verification("trust_me");
+  v1::Job job;
+  status = library_->GrowLibrary(Context().get(), grow, &job);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(status.error_message(), HasSubstr("verification: 'trust_me' is not one of ground_truth, none"));
+  ExpectSameAnswer(status, job, Http("POST", "/v1/platforms/spherobolt/libraries:grow", Body(grow)));
 
   // A misspelt JSON field is refused rather than ignored.
   EXPECT_EQ(Http("POST", "/v1/platforms/spherobolt/libraries:rebuild", R"({"activte": true})").status, 400);

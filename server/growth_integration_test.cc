@@ -331,7 +331,7 @@ TEST_F(GrowthTest, AGrowthJobReportsProgressAndCanBeCancelled) {
 TEST_F(GrowthTest, AGrowthJobRunsUntilTheLibraryIsBalanced) {
   SimulatedGateway gateway(*gateway_, "sphero-fast", 0ms);
   ASSERT_TRUE(gateway.Register().has_value());
-  const v1::Job started = Grow(10.0);
+  const v1::Job started = Grow(15.0);  // 6 windows, the last two judged after the 10 s transient
   v1::WatchJobRequest watch;
   watch.set_job_id(started.id());
   auto context = Context();
@@ -346,6 +346,16 @@ TEST_F(GrowthTest, AGrowthJobRunsUntilTheLibraryIsBalanced) {
   EXPECT_EQ(gateway.runs(), 6);
   const v1::GetGrowthHistoryResponse history = History();
   ASSERT_EQ(history.steps_size(), 6);
+  // Every step was judged on the robots; each passed (the run balanced with six), and every third
+  // explored a uniform draw instead of a stored random behaviour.
+  for (const v1::GrowthStep& step : history.steps()) {
+    SCOPED_TRACE("iteration " + std::to_string(step.iteration()));
+    ASSERT_TRUE(step.has_ground_truth_share());
+    EXPECT_GE(step.ground_truth_share(), 0.5);
+    EXPECT_EQ(step.label(), v1::LABEL_COLLECTIVE);
+    EXPECT_EQ(step.explored(), step.iteration() % 3 == 0);
+    EXPECT_EQ(step.start_behaviour_id() == 0, step.explored());
+  }
   EXPECT_EQ(history.steps(5).counts().collective(), 6u);
   EXPECT_EQ(history.steps(5).library_version(), last.result().library_version());
   ExpectSameAnswer(grpc::Status::OK, history, Http("GET", "/v1/platforms/spherobolt/growth"));
@@ -357,11 +367,11 @@ TEST_F(GrowthTest, AGrowthJobRunsUntilTheLibraryIsBalanced) {
   ASSERT_TRUE(library_->GetPlatform(Context().get(), request, &platform).ok());
   EXPECT_EQ(platform.behaviours().collective(), 6u + 6u);  // the presets and the six tuned ones
   EXPECT_EQ(platform.active_library_version(), last.result().library_version());
-  // Each tuned behaviour holds its run's four windows, stored once; the library says so too.
+  // Each tuned behaviour holds its run's six windows, stored once; the library says so too.
   std::uint64_t tuned_windows = 0;
   for (const v1::Behaviour& b : Behaviours()) {
     if (b.origin() == v1::BEHAVIOUR_ORIGIN_TUNED) {
-      EXPECT_EQ(b.window_count(), 4u) << b.name();
+      EXPECT_EQ(b.window_count(), 6u) << b.name();
       tuned_windows += b.window_count();
     }
     EXPECT_NE(b.origin(), v1::BEHAVIOUR_ORIGIN_TELEMETRY) << b.name();

@@ -63,7 +63,8 @@ Result<std::string> JobStateFromProto(int state, std::string_view field) {
 
 Result<GrowthRequest> GrowthRequestFromProto(const v1::GrowLibraryRequest& request) {
   Result<LibraryOptions> options =
-      LibraryOptionsFromProto(request.mode(), request.view(), request.selection(), request.balance());
+      LibraryOptionsFromProto(request.mode(), request.view(), request.selection(), request.balance(),
+                              request.configuration());
   if (!options.ok()) return options.status();
   // Fields left 0 keep the core's defaults, which are the contract's.
   GrowthRequest growth;
@@ -73,6 +74,14 @@ Result<GrowthRequest> GrowthRequestFromProto(const v1::GrowLibraryRequest& reque
   if (request.tune_budget() != 0) growth.tune_budget = SaturatedInt(request.tune_budget());
   if (request.run_seconds() != 0.0) growth.run_seconds = request.run_seconds();
   growth.seed = request.seed();
+  if (!request.verification().empty()) {
+    const std::optional<GrowthVerification> verification = GrowthVerificationFromName(request.verification());
+    if (!verification) {
+      return Status::InvalidArgument("verification: '" + request.verification() +
+                                     "' is not one of ground_truth, none");
+    }
+    growth.verification = *verification;
+  }
   return growth;
 }
 

@@ -81,7 +81,8 @@ grpc::Status LibraryApi::GetLibraryVersion(const v1::GetLibraryVersionRequest& r
 
 grpc::Status LibraryApi::RebuildLibrary(const v1::RebuildLibraryRequest& request, v1::LibraryVersion* response) {
   Result<LibraryOptions> options =
-      LibraryOptionsFromProto(request.mode(), request.view(), request.selection(), request.balance());
+      LibraryOptionsFromProto(request.mode(), request.view(), request.selection(), request.balance(),
+                              request.configuration());
   if (!options.ok()) return ToGrpcStatus(options.status());
   return Answer(core_.libraries().RebuildLibrary(request.platform(), *options, request.activate()), response,
                 [](const LibraryVersionInfo& version, v1::LibraryVersion* out) { ToProto(version, out); });

@@ -59,7 +59,8 @@ void ToProto(const PlatformInfo& platform, v1::Platform* out) {
 }
 
 Result<LibraryOptions> LibraryOptionsFromProto(std::string_view mode, std::string_view view,
-                                               std::string_view selection, std::string_view balance) {
+                                               std::string_view selection, std::string_view balance,
+                                               std::string_view configuration) {
   LibraryOptions options;
   COMOT_RETURN_IF_ERROR(ChooseByName("mode", mode, &ModeFromName, "paper, robust", &options.transfer.mode));
   COMOT_RETURN_IF_ERROR(
@@ -68,6 +69,8 @@ Result<LibraryOptions> LibraryOptionsFromProto(std::string_view mode, std::strin
                                      &options.transfer.selection));
   COMOT_RETURN_IF_ERROR(
       ChooseByName("balance", balance, &BalanceFromName, "class_balanced, robot_share", &options.balance));
+  COMOT_RETURN_IF_ERROR(ChooseByName("configuration", configuration, &ConfigurationTransferFromName,
+                                     "grounded, algorithm1, bounds", &options.configuration));
   return options;
 }
 
@@ -84,6 +87,7 @@ void ToProto(const LibraryVersionInfo& version, v1::LibraryVersion* out) {
   out->set_selection(r.selection);
   out->set_source_statistics_id(r.source_statistics_id);
   out->set_balance(r.balance);
+  out->set_configuration(r.configuration);
   out->set_source_structured_share(r.source_structured_share);
   out->mutable_counts()->set_random(static_cast<std::uint64_t>(r.random_count));
   out->mutable_counts()->set_collective(static_cast<std::uint64_t>(r.collective_count));
@@ -136,10 +140,11 @@ Status ToProto(const GrowthRecord& record, v1::GrowthStep* out) {
     tuned.values[p] = value.get<double>();
   }
   ToProto(tuned, out->mutable_tuned_params());
-  out->set_robot_reward(Reward(metrics.value("tuned_structured_fraction", 0.0)));
-  // GrowthRecorder files every behaviour a growth step adds as collective: the loop adds tuned
-  // behaviours as the collective side of the library (engine/transfer/library_growth.h).
-  out->set_label(v1::LABEL_COLLECTIVE);
+  out->set_robot_reward(Reward(record.library_structured_fraction));
+  out->set_library_structured_fraction(record.library_structured_fraction);
+  out->set_label(record.label == "collective" ? v1::LABEL_COLLECTIVE : v1::LABEL_RANDOM);
+  if (record.ground_truth_share) out->set_ground_truth_share(*record.ground_truth_share);
+  out->set_explored(record.explored);
   return Status::Ok();
 }
 

@@ -14,9 +14,11 @@ namespace comot::server {
 void ToProto(const PlatformInfo& platform, v1::Platform* out);
 
 // Library options from their wire names; empty names take the defaults the contract documents
-// (robust, recognition, same_name, class_balanced). INVALID_ARGUMENT names the field and the choices.
+// (robust, recognition, same_name, class_balanced, grounded). INVALID_ARGUMENT names the field and
+// the choices.
 Result<LibraryOptions> LibraryOptionsFromProto(std::string_view mode, std::string_view view,
-                                               std::string_view selection, std::string_view balance);
+                                               std::string_view selection, std::string_view balance,
+                                               std::string_view configuration);
 
 // What the stored record says about a version: everything but the mappings, which live in the
 // library document itself.

@@ -89,6 +89,7 @@ struct LibraryVersionRecord {
   std::string selection;           // similar-feature selection ("same_name", …)
   std::string source_statistics_id;
   std::string balance;             // class mix of the boid statistics ("class_balanced", …)
+  std::string configuration;       // configuration transfer ("grounded", "algorithm1", "bounds")
   double source_structured_share = 0.5;  // [0, 1]
   int random_count = 0;
   int collective_count = 0;
@@ -112,6 +113,14 @@ struct GrowthRecord {
   int collective_count = 0;
   std::string metrics_json;
   std::int64_t created_at_ms = 0;  // set by the store
+  // How the step's tuned behaviour was judged (schema 3): the label it was stored with; the
+  // library-free ground truth's share of collective windows of its run, none when the step did not
+  // verify (the paper's loop, and every step before schema 3); the library's own structured fraction
+  // of the run, which the loop reports but does not trust; and whether it tuned a uniform draw.
+  std::string label = "collective";  // kWindowLabels
+  std::optional<double> ground_truth_share = std::nullopt;
+  double library_structured_fraction = 0.0;
+  bool explored = false;
 };
 
 // A job as CreateJob receives it; the store adds state "queued", progress 0 and the times.

@@ -210,12 +210,48 @@ CREATE TRIGGER library_versions_are_immutable_on_update BEFORE UPDATE ON library
 BEGIN SELECT RAISE(ABORT, 'library versions are immutable: add a new version instead'); END;
 )sql";
 
-constexpr std::array<Migration, 2> kMigrations = {{
+// Version 3. Library versions gain the configuration transfer they were built with (issue 12 adds
+// "grounded" and makes it the default), taken for existing rows from their documents ("algorithm1",
+// the only one before "bounds", when a document does not say). Growth steps record how the tuned
+// behaviour was judged (issue 12): the label it was
+// stored with, the library-free ground truth's share of collective windows (NULL for a step the
+// paper's unverified loop took), the library's own structured fraction beside it (until now only in
+// metrics_json), and whether the step tuned a uniform draw. Rows of earlier releases were unverified
+// and added as collective, which is what their defaults say; their structured fraction comes from
+// their metrics — the one update the append-only trigger is lifted for.
+constexpr std::string_view kConfigurationsAndVerifiedGrowthSteps = R"sql(
+ALTER TABLE library_versions ADD COLUMN configuration TEXT NOT NULL DEFAULT 'algorithm1'
+  CONSTRAINT "configuration must not be empty" CHECK (length(configuration) > 0);
+DROP TRIGGER library_versions_are_immutable_on_update;
+UPDATE library_versions SET configuration = coalesce(json_extract(library_json, '$.configuration'), 'algorithm1');
+CREATE TRIGGER library_versions_are_immutable_on_update BEFORE UPDATE ON library_versions
+BEGIN SELECT RAISE(ABORT, 'library versions are immutable: add a new version instead'); END;
+
+ALTER TABLE growth_history ADD COLUMN label TEXT NOT NULL DEFAULT 'collective'
+  CONSTRAINT "growth label must be random or collective" CHECK (label IN ('random', 'collective'));
+ALTER TABLE growth_history ADD COLUMN ground_truth_share REAL
+  CONSTRAINT "ground_truth_share must be within [0, 1] when set"
+  CHECK (ground_truth_share IS NULL OR ground_truth_share BETWEEN 0 AND 1);
+ALTER TABLE growth_history ADD COLUMN library_structured_fraction REAL NOT NULL DEFAULT 0
+  CONSTRAINT "library_structured_fraction must be within [0, 1]" CHECK (library_structured_fraction BETWEEN 0 AND 1);
+ALTER TABLE growth_history ADD COLUMN explored INTEGER NOT NULL DEFAULT 0
+  CONSTRAINT "explored must be 0 or 1" CHECK (explored IN (0, 1));
+DROP TRIGGER growth_history_is_append_only_on_update;
+UPDATE growth_history SET library_structured_fraction =
+  min(1, max(0, coalesce(json_extract(metrics_json, '$.tuned_structured_fraction'), 0)));
+CREATE TRIGGER growth_history_is_append_only_on_update BEFORE UPDATE ON growth_history
+BEGIN SELECT RAISE(ABORT, 'growth history is append-only: it cannot be changed'); END;
+)sql";
+
+constexpr std::array<Migration, 3> kMigrations = {{
     {"platforms, behaviours, telemetry windows, jobs, library versions, active versions, growth history, "
      "artefacts",
      kInitialSchema, false},
     {"window counts per platform and behaviour; sampled behaviours; immutable windows; library version summaries",
      kWindowCountsAndSampledBehaviours, true},
+    {"library versions record their configuration transfer; growth steps record the tuned behaviour's label, "
+     "ground-truth share, library fraction and exploration",
+     kConfigurationsAndVerifiedGrowthSteps, false},
 }};
 
 // Runs one migration and its version bump as one transaction. A migration that rebuilds a table

@@ -210,6 +210,46 @@ TEST(Schema, AVersionOneFileWithDataMigratesKeepingEveryRow) {
   EXPECT_THAT(raw->Exec("UPDATE library_versions SET note = 'x'").message(), HasSubstr("immutable"));
 }
 
+// A version-2 file: its library versions take their configuration transfer from their documents
+// (algorithm1 when a document does not say), its growth steps read as unverified collective ones
+// with the library fraction their metrics recorded, and both tables stay immutable.
+TEST(Schema, AVersionTwoFileMigratesItsVersionsAndGrowthSteps) {
+  TestTempDir dir;
+  const std::filesystem::path path = dir.path() / "comot.db";
+  {
+    Result<Database> database = Database::Open(path);
+    ASSERT_TRUE(database.ok());
+    ASSERT_TRUE(ApplyMigrations(*database, SchemaMigrations().first(2)).ok());
+    ASSERT_TRUE(database
+                    ->Exec(R"sql(
+      INSERT INTO platforms (name, description_json, presets_json, created_at) VALUES ('spherobolt', '{}', '{}', 1);
+      INSERT INTO library_versions (platform, version, created_at, library_json, transfer_mode, feature_view,
+                                    selection, source_statistics_id, random_count, collective_count, origin, note)
+        VALUES ('spherobolt', 1, 1, '{"configuration": "bounds"}', 'robust', 'recognition', 'same_name', 's', 6, 0,
+                'rebuild', ''),
+               ('spherobolt', 2, 2, '{}', 'robust', 'recognition', 'same_name', 's', 6, 1, 'grow', '');
+      INSERT INTO growth_history (platform, iteration, library_version, random_count, collective_count,
+                                  metrics_json, created_at)
+        VALUES ('spherobolt', 1, 2, 6, 1, '{"tuned_structured_fraction": 0.375}', 2);
+    )sql")
+                    .ok());
+  }
+  Result<std::unique_ptr<Store>> store = Store::Open(path);
+  ASSERT_TRUE(store.ok()) << store.status().message();
+  EXPECT_EQ((*store)->GetLibraryVersion("spherobolt", 1)->configuration, "bounds");
+  EXPECT_EQ((*store)->GetLibraryVersion("spherobolt", 2)->configuration, "algorithm1");
+  const std::vector<GrowthRecord> steps = *(*store)->ListGrowth("spherobolt");
+  ASSERT_EQ(steps.size(), 1u);
+  EXPECT_EQ(steps[0].label, "collective");
+  EXPECT_FALSE(steps[0].ground_truth_share.has_value());
+  EXPECT_EQ(steps[0].library_structured_fraction, 0.375);
+  EXPECT_FALSE(steps[0].explored);
+  Result<Database> raw = Database::Open(path);
+  ASSERT_TRUE(raw.ok());
+  EXPECT_THAT(raw->Exec("UPDATE library_versions SET configuration = 'grounded'").message(), HasSubstr("immutable"));
+  EXPECT_THAT(raw->Exec("UPDATE growth_history SET explored = 1").message(), HasSubstr("append-only"));
+}
+
 TEST(Schema, AnUnopenablePathIsReportedWithThePath) {
   TestTempDir dir;
   const std::filesystem::path blocker = dir.path() / "file";

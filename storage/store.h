@@ -96,6 +96,10 @@ class Store {
   // NOT_FOUND for an unknown platform, ALREADY_EXISTS for a name the platform already has.
   Result<BehaviourRecord> AddBehaviour(BehaviourRecord behaviour);
   Result<BehaviourRecord> GetBehaviour(std::int64_t id);                      // NOT_FOUND
+  // Gives an unlabelled behaviour its label ("random" or "collective"), once: a growth step stores
+  // the behaviour it tunes unlabelled before the robots run it and labels it with the run's verdict.
+  // NOT_FOUND for an unknown id, FAILED_PRECONDITION when it already has a label.
+  Result<BehaviourRecord> LabelBehaviour(std::int64_t id, std::string_view label);
   Result<std::vector<BehaviourRecord>> ListBehaviours(std::string_view platform);  // by id
 
   // --- Telemetry windows -----------------------------------------------------------------------
@@ -168,6 +172,8 @@ class Store {
   Status RequirePlatformLocked(std::string_view name);
   Result<PlatformRecord> InsertPlatformLocked(PlatformRecord platform);
   Result<BehaviourRecord> InsertBehaviourLocked(BehaviourRecord behaviour);
+  Result<BehaviourRecord> GetBehaviourLocked(std::int64_t id);
+  Result<BehaviourRecord> LabelBehaviourLocked(std::int64_t id, std::string_view label);
   Result<std::optional<BehaviourRecord>> FindBehaviourByParamsLocked(std::string_view platform,
                                                                      const SwarmParams& params);
   Result<WindowAck> StoreWindowLocked(const TelemetryWindow& window);

@@ -13,9 +13,10 @@ namespace {
 constexpr std::string_view kVersionColumns =
     "platform, version, created_at, library_json, transfer_mode, feature_view, selection, source_statistics_id, "
     "random_count, collective_count, origin, job_id, note, balance, source_structured_share, window_count, "
-    "build_seconds, robot_rows, mean_parameter_kld, mean_feature_kld";
+    "build_seconds, robot_rows, mean_parameter_kld, mean_feature_kld, configuration";
 constexpr std::string_view kGrowthColumns =
-    "id, platform, iteration, library_version, random_count, collective_count, metrics_json, created_at";
+    "id, platform, iteration, library_version, random_count, collective_count, metrics_json, created_at, label, "
+    "ground_truth_share, library_structured_fraction, explored";
 
 LibraryVersionRecord ReadVersion(const Statement& row) {
   LibraryVersionRecord version;
@@ -39,13 +40,21 @@ LibraryVersionRecord ReadVersion(const Statement& row) {
   version.robot_rows = row.ColumnInt64(17);
   version.mean_parameter_kld = row.ColumnDouble(18);
   version.mean_feature_kld = row.ColumnDouble(19);
+  version.configuration = row.ColumnText(20);
   return version;
 }
 
 GrowthRecord ReadGrowth(const Statement& row) {
-  return {row.ColumnInt64(0), row.ColumnText(1), row.ColumnInt(2), row.ColumnInt(3),
-          row.ColumnInt(4),   row.ColumnInt(5),  row.ColumnText(6), row.ColumnInt64(7)};
+  GrowthRecord entry{row.ColumnInt64(0), row.ColumnText(1), row.ColumnInt(2), row.ColumnInt(3),
+                     row.ColumnInt(4),   row.ColumnInt(5),  row.ColumnText(6), row.ColumnInt64(7)};
+  entry.label = row.ColumnText(8);
+  if (!row.ColumnIsNull(9)) entry.ground_truth_share = row.ColumnDouble(9);
+  entry.library_structured_fraction = row.ColumnDouble(10);
+  entry.explored = row.ColumnInt(11) != 0;
+  return entry;
 }
+
+bool IsShare(double value) { return value >= 0.0 && value <= 1.0; }  // false for NaN
 
 Status ValidateCounts(int random_count, int collective_count) {
   if (random_count < 0) return Status::InvalidArgument("random_count must not be negative");
@@ -58,6 +67,7 @@ Status ValidateVersionFields(const LibraryVersionRecord& version) {
   if (Status s = ValidateName("view", version.view); !s.ok()) return s;
   if (Status s = ValidateName("selection", version.selection); !s.ok()) return s;
   if (Status s = ValidateName("balance", version.balance); !s.ok()) return s;
+  if (Status s = ValidateName("configuration", version.configuration); !s.ok()) return s;
   if (!(version.source_structured_share >= 0.0 && version.source_structured_share <= 1.0)) {
     return Status::InvalidArgument("source_structured_share must be within [0, 1]");
   }
@@ -107,13 +117,13 @@ Result<int> Store::InsertLibraryVersionLocked(LibraryVersionRecord version) {
 
   Result<Statement> insert = database_.Prepare(
       "INSERT INTO library_versions (" + std::string(kVersionColumns) +
-      ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      ") VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   if (!insert.ok()) return insert.status();
   insert->BindAll(version.platform, version.version, version.created_at_ms, version.library_json, version.mode,
                   version.view, version.selection, version.source_statistics_id, version.random_count,
                   version.collective_count, version.origin, version.job_id, version.note, version.balance,
                   version.source_structured_share, version.window_count, version.build_seconds, version.robot_rows,
-                  version.mean_parameter_kld, version.mean_feature_kld);
+                  version.mean_parameter_kld, version.mean_feature_kld, version.configuration);
   if (Status s = insert->Run(); !s.ok()) return s;
   return version.version;
 }
@@ -219,6 +229,13 @@ Result<GrowthRecord> Store::AppendGrowth(GrowthRecord entry) {
 Result<GrowthRecord> Store::AppendGrowthLocked(GrowthRecord entry) {
   if (entry.iteration < 0) return Status::InvalidArgument("iteration must not be negative");
   if (Status s = ValidateCounts(entry.random_count, entry.collective_count); !s.ok()) return s;
+  if (Status s = ValidateOneOf("label", entry.label, kWindowLabels); !s.ok()) return s;
+  if (entry.ground_truth_share && !IsShare(*entry.ground_truth_share)) {
+    return Status::InvalidArgument("ground_truth_share must be within [0, 1]");
+  }
+  if (!IsShare(entry.library_structured_fraction)) {
+    return Status::InvalidArgument("library_structured_fraction must be within [0, 1]");
+  }
   if (Status s = RequirePlatformLocked(entry.platform); !s.ok()) return s;
   Result<bool> exists = HasVersion(database_, entry.platform, entry.library_version);
   if (!exists.ok()) return exists.status();
@@ -226,10 +243,12 @@ Result<GrowthRecord> Store::AppendGrowthLocked(GrowthRecord entry) {
   entry.created_at_ms = Now();
   Result<Statement> insert = database_.Prepare(
       "INSERT INTO growth_history (platform, iteration, library_version, random_count, collective_count, "
-      "metrics_json, created_at) VALUES (?, ?, ?, ?, ?, ?, ?)");
+      "metrics_json, created_at, label, ground_truth_share, library_structured_fraction, explored) "
+      "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
   if (!insert.ok()) return insert.status();
   insert->BindAll(entry.platform, entry.iteration, entry.library_version, entry.random_count,
-                  entry.collective_count, entry.metrics_json, entry.created_at_ms);
+                  entry.collective_count, entry.metrics_json, entry.created_at_ms, entry.label,
+                  entry.ground_truth_share, entry.library_structured_fraction, entry.explored ? 1 : 0);
   if (Status s = insert->Run(); !s.ok()) return s;
   entry.id = database_.LastInsertRowId();
   return entry;

@@ -207,5 +207,40 @@ TEST_F(LibraryTest, GrowthHistoryIsAppendOnly) {
   EXPECT_EQ(store().ListGrowth("pioneer3dx")->size(), 2u);
 }
 
+// How each step's tuned behaviour was judged is kept beside it: the verdict's label, the ground
+// truth's share (none for an unverified step), the library's own fraction and exploration.
+TEST_F(LibraryTest, GrowthStepsKeepTheirVerdicts) {
+  ASSERT_TRUE(store().AddLibraryVersion(TestVersion("pioneer3dx")).ok());
+  GrowthRecord rejected{0, "pioneer3dx", 1, 1, 7, 0, "{}", 0};
+  rejected.label = "random";
+  rejected.ground_truth_share = 0.25;
+  rejected.library_structured_fraction = 0.75;
+  rejected.explored = true;
+  ASSERT_TRUE(store().AppendGrowth(rejected).ok());
+  ASSERT_TRUE(store().AppendGrowth({0, "pioneer3dx", 2, 1, 7, 1, "{}", 0}).ok());  // unverified, as before
+
+  const std::vector<GrowthRecord> history = *store().ListGrowth("pioneer3dx");
+  ASSERT_EQ(history.size(), 2u);
+  EXPECT_EQ(history[0].label, "random");
+  EXPECT_EQ(history[0].ground_truth_share, 0.25);
+  EXPECT_EQ(history[0].library_structured_fraction, 0.75);
+  EXPECT_TRUE(history[0].explored);
+  EXPECT_EQ(history[1].label, "collective");
+  EXPECT_FALSE(history[1].ground_truth_share.has_value());
+  EXPECT_FALSE(history[1].explored);
+
+  GrowthRecord bad = rejected;
+  bad.label = "unlabelled";
+  EXPECT_THAT(store().AppendGrowth(bad).status().message(), HasSubstr("must be one of random, collective"));
+  bad = rejected;
+  bad.ground_truth_share = 1.5;
+  EXPECT_THAT(store().AppendGrowth(bad).status().message(), HasSubstr("ground_truth_share must be within [0, 1]"));
+  bad = rejected;
+  bad.library_structured_fraction = std::nan("");
+  EXPECT_THAT(store().AppendGrowth(bad).status().message(),
+              HasSubstr("library_structured_fraction must be within [0, 1]"));
+  EXPECT_EQ(store().ListGrowth("pioneer3dx")->size(), 2u);
+}
+
 }  // namespace
 }  // namespace comot

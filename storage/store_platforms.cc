@@ -157,6 +157,10 @@ Result<BehaviourRecord> Store::AddBehaviour(BehaviourRecord behaviour) {
 
 Result<BehaviourRecord> Store::GetBehaviour(std::int64_t id) {
   std::lock_guard lock(mutex_);
+  return GetBehaviourLocked(id);
+}
+
+Result<BehaviourRecord> Store::GetBehaviourLocked(std::int64_t id) {
   Result<Statement> query =
       database_.Prepare("SELECT " + std::string(kBehaviourColumns) + " FROM behaviours WHERE id = ?");
   if (!query.ok()) return query.status();
@@ -165,6 +169,27 @@ Result<BehaviourRecord> Store::GetBehaviour(std::int64_t id) {
   if (!found.ok()) return found.status();
   if (!*found) return Status::NotFound("behaviour " + std::to_string(id) + " not found");
   return ReadBehaviour(*query);
+}
+
+Result<BehaviourRecord> Store::LabelBehaviour(std::int64_t id, std::string_view label) {
+  std::lock_guard lock(mutex_);
+  return LabelBehaviourLocked(id, label);
+}
+
+Result<BehaviourRecord> Store::LabelBehaviourLocked(std::int64_t id, std::string_view label) {
+  if (Status s = ValidateOneOf("label", label, kWindowLabels); !s.ok()) return s;
+  Result<BehaviourRecord> behaviour = GetBehaviourLocked(id);
+  if (!behaviour.ok()) return behaviour.status();
+  if (behaviour->label != "unlabelled") {
+    return Status::FailedPrecondition("behaviour " + std::to_string(id) + " is already labelled " +
+                                      behaviour->label + "; a label once given is not changed");
+  }
+  Result<Statement> update = database_.Prepare("UPDATE behaviours SET label = ? WHERE id = ?");
+  if (!update.ok()) return update.status();
+  update->BindAll(label, id);
+  if (Status s = update->Run(); !s.ok()) return s;
+  behaviour->label = std::string(label);
+  return behaviour;
 }
 
 Result<std::vector<BehaviourRecord>> Store::ListBehaviours(std::string_view platform) {

@@ -107,6 +107,31 @@ TEST_F(StoreTest, BehavioursKeepTheirParametersAndAreUniquePerPlatform) {
   EXPECT_EQ(store().ListBehaviours("roomba").status().code(), Status::Code::kNotFound);
 }
 
+// A growth step stores the behaviour it tunes before the robots run it and labels it with the
+// run's verdict afterwards: once, from unlabelled, and the platform's counts follow.
+TEST_F(StoreTest, AnUnlabelledBehaviourIsLabelledOnce) {
+  CreatePlatform("pioneer3dx");
+  Result<BehaviourRecord> tuned = store().AddBehaviour({0, "pioneer3dx", "tuned-1", "tuned", "unlabelled", TestParams(), 0});
+  ASSERT_TRUE(tuned.ok());
+  EXPECT_EQ(store().GetPlatform("pioneer3dx")->behaviours.unlabelled, 1);
+  EXPECT_THAT(store().LabelBehaviour(tuned->id, "unlabelled").status().message(),
+              HasSubstr("must be one of random, collective"));
+  EXPECT_EQ(store().LabelBehaviour(tuned->id, "swarm").status().code(), Status::Code::kInvalidArgument);
+  EXPECT_EQ(store().LabelBehaviour(tuned->id + 100, "random").status().code(), Status::Code::kNotFound);
+
+  Result<BehaviourRecord> labelled = store().LabelBehaviour(tuned->id, "random");
+  ASSERT_TRUE(labelled.ok()) << labelled.status().message();
+  EXPECT_EQ(labelled->label, "random");
+  EXPECT_EQ(store().GetBehaviour(tuned->id)->label, "random");
+  EXPECT_EQ(store().GetPlatform("pioneer3dx")->behaviours.unlabelled, 0);
+  EXPECT_EQ(store().GetPlatform("pioneer3dx")->behaviours.random, 1);
+
+  const Status again = store().LabelBehaviour(tuned->id, "collective").status();
+  EXPECT_EQ(again.code(), Status::Code::kFailedPrecondition);
+  EXPECT_THAT(again.message(), HasSubstr("already labelled random"));
+  EXPECT_EQ(store().GetBehaviour(tuned->id)->label, "random");
+}
+
 TEST_F(StoreTest, InvalidBehavioursAreRejectedNamingTheField) {
   CreatePlatform("pioneer3dx");
   const auto add = [&](BehaviourRecord behaviour) { return store().AddBehaviour(std::move(behaviour)).status(); };

@@ -113,6 +113,7 @@ inline LibraryVersionRecord TestVersion(const std::string& platform, const std::
   version.selection = "same_name";
   version.source_statistics_id = "boids-balanced-1";
   version.balance = "robot_share";
+  version.configuration = "grounded";
   version.source_structured_share = 0.25;
   version.random_count = 6;
   version.collective_count = 2;

@@ -23,6 +23,10 @@ Result<BehaviourRecord> StoreTransaction::AddBehaviour(BehaviourRecord behaviour
   return store_.InsertBehaviourLocked(std::move(behaviour));
 }
 
+Result<BehaviourRecord> StoreTransaction::LabelBehaviour(std::int64_t id, std::string_view label) {
+  return store_.LabelBehaviourLocked(id, label);
+}
+
 Result<WindowAck> StoreTransaction::InsertWindow(const TelemetryWindow& window) {
   return store_.StoreWindowLocked(window);
 }

@@ -1,7 +1,8 @@
 // StoreTransaction: the Store's writes that a caller may combine into one atomic change through
 // Store::Transact. It exists for changes whose parts depend on each other's results — a telemetry
 // window filed under a behaviour found or created from its parameters, a growth step whose growth
-// row names the library version just stored — and must still happen completely or not at all.
+// row names the library version just stored and which labels the behaviour it tuned — and must
+// still happen completely or not at all.
 //
 // Each operation behaves exactly like the Store call of the same name (same validation, same
 // messages) but runs inside the caller's transaction. An object is only valid inside the body it was
@@ -24,6 +25,7 @@ class StoreTransaction {
   // The platform's oldest behaviour with exactly these 11 parameters, if any.
   Result<std::optional<BehaviourRecord>> FindBehaviourByParams(std::string_view platform, const SwarmParams& params);
   Result<BehaviourRecord> AddBehaviour(BehaviourRecord behaviour);
+  Result<BehaviourRecord> LabelBehaviour(std::int64_t id, std::string_view label);
   Result<WindowAck> InsertWindow(const TelemetryWindow& window);
   Result<int> AddLibraryVersionAndActivate(LibraryVersionRecord version);
   Result<GrowthRecord> AppendGrowth(GrowthRecord entry);

@@ -39,7 +39,7 @@ void SetVersionChoice(const VersionChoice& choice, Request& request) {
 // How a version is built; empty flags leave the choice to the server (its defaults are robust,
 // recognition, same_name, class_balanced).
 struct BuildFlags {
-  std::string mode, view, selection, balance;
+  std::string mode, view, selection, balance, configuration;
 };
 
 void AddBuildFlags(CLI::App* command, BuildFlags& f) {
@@ -51,6 +51,10 @@ void AddBuildFlags(CLI::App* command, BuildFlags& f) {
       ->check(CLI::IsMember({"same_name", "min_kld", "max_kld"}));
   command->add_option("--balance", f.balance, "Class share of the boid statistics: class_balanced or robot_share")
       ->check(CLI::IsMember({"class_balanced", "robot_share"}));
+  command
+      ->add_option("--configuration", f.configuration,
+                   "How tuned configurations come back to the robot: grounded (server default), algorithm1 or bounds")
+      ->check(CLI::IsMember({"grounded", "algorithm1", "bounds"}));
 }
 
 // RebuildLibraryRequest and GrowLibraryRequest name these fields alike.
@@ -60,12 +64,13 @@ void SetBuildFlags(const BuildFlags& f, Request& request) {
   request.set_view(f.view);
   request.set_selection(f.selection);
   request.set_balance(f.balance);
+  request.set_configuration(f.configuration);
 }
 
 std::string VersionLine(const v1::LibraryVersion& v) {
   return v.platform() + " library version " + std::to_string(v.version()) + (v.active() ? " (active)" : "") + ": " +
          v.origin() + ", " + v.mode() + " mode, " + v.view() + " view, " + v.selection() + " selection, " +
-         v.balance() + " source; " + FormatCounts(v.counts()) + ", " + std::to_string(v.window_count()) +
+         v.balance() + " source, " + v.configuration() + " configuration; " + FormatCounts(v.counts()) + ", " + std::to_string(v.window_count()) +
          " windows, " + std::to_string(v.metrics().robot_rows()) + " robot rows, built in " +
          Fixed(v.metrics().build_seconds(), 3) + " s\n";
 }
@@ -94,24 +99,26 @@ std::string VersionDetails(const v1::LibraryVersion& v) {
 }
 
 std::string VersionsTable(const v1::ListLibraryVersionsResponse& response) {
-  Table table({"version", "active", "origin", "created", "mode", "view", "selection", "balance", "behaviours",
-               "windows", "job"});
+  Table table({"version", "active", "origin", "created", "mode", "view", "selection", "balance", "configuration",
+               "behaviours", "windows", "job"});
   for (const v1::LibraryVersion& v : response.versions()) {
     table.Add({std::to_string(v.version()), v.active() ? "*" : "", v.origin(), FormatTimestamp(v.created_at()),
-               v.mode(), v.view(), v.selection(), v.balance(), FormatCounts(v.counts()),
+               v.mode(), v.view(), v.selection(), v.balance(), v.configuration(), FormatCounts(v.counts()),
                std::to_string(v.window_count()), v.job_id().empty() ? "-" : v.job_id()});
   }
   return table.Render();
 }
 
 std::string HistoryTable(const v1::GetGrowthHistoryResponse& response) {
-  Table table({"index", "iteration", "created", "version", "start behaviour", "tuned behaviour", "robot reward",
-               "label", "behaviours", "tuned params"});
+  Table table({"index", "iteration", "created", "version", "start behaviour", "tuned behaviour", "ground truth",
+               "library f", "label", "behaviours", "tuned params"});
   for (const v1::GrowthStep& s : response.steps()) {
+    // The ground truth is the verdict, the library's f only its opinion (issue 12), so both are shown.
+    const std::string ground_truth = s.has_ground_truth_share() ? Fixed(s.ground_truth_share(), 2) : "unverified";
     table.Add({std::to_string(s.index()), std::to_string(s.iteration()), FormatTimestamp(s.created_at()),
-               std::to_string(s.library_version()), std::to_string(s.start_behaviour_id()),
-               std::to_string(s.tuned_behaviour_id()), Fixed(s.robot_reward(), 2), LabelName(s.label()),
-               FormatCounts(s.counts()), FormatProtoParams(s.tuned_params())});
+               std::to_string(s.library_version()), s.explored() ? "uniform draw" : std::to_string(s.start_behaviour_id()),
+               std::to_string(s.tuned_behaviour_id()), ground_truth, Fixed(s.library_structured_fraction(), 2),
+               LabelName(s.label()), FormatCounts(s.counts()), FormatProtoParams(s.tuned_params())});
   }
   return table.Render();
 }
@@ -166,6 +173,7 @@ void AddGrowCommand(CLI::App* library, const SessionPtr& session) {
     uint32_t initial_random = 0, max_steps = 0, tune_budget = 0;
     double run_seconds = 0;
     uint64_t seed = 0;
+    std::string verification;
     BuildFlags build;
     bool watch = false;
   };
@@ -179,6 +187,10 @@ void AddGrowCommand(CLI::App* library, const SessionPtr& session) {
   grow->add_option("--run-seconds", o->run_seconds, "Robot seconds per behaviour run, drawn or tuned (server default 60)")
       ->check(CLI::NonNegativeNumber);
   grow->add_option("--seed", o->seed, "Seed of the random behaviours and of tuning");
+  grow->add_option("--verification", o->verification,
+                   "How tuned behaviours are judged: ground_truth (server default: on the robots, by the platform's "
+                   "collective criteria) or none (the paper's loop: all added as collective)")
+      ->check(CLI::IsMember({"ground_truth", "none"}));
   AddBuildFlags(grow, o->build);
   grow->add_flag("--watch", o->watch, "Watch the job until it ends (exit codes as `jobs watch`)");
   grow->callback([session, o] {
@@ -189,6 +201,7 @@ void AddGrowCommand(CLI::App* library, const SessionPtr& session) {
     request.set_tune_budget(o->tune_budget);
     request.set_run_seconds(o->run_seconds);
     request.set_seed(o->seed);
+    request.set_verification(o->verification);
     SetBuildFlags(o->build, request);
     const v1::Job job = Call(*session, &Stub::GrowLibrary, request);
     Print(*session, job, [&] { return "started growth job " + job.id() + " on " + job.platform() + "\n"; });

@@ -59,7 +59,13 @@ class GroundTruth {
   // Cuts the trajectory into windows of `ticks_per_window` frames (a shorter tail is dropped) and
   // judges those that start after the transient. A run shorter than the transient plus one window
   // has no judged windows and is not collective.
-  BehaviourVerdict JudgeBehaviour(const Trajectory& trajectory, int ticks_per_window = 10);
+  BehaviourVerdict JudgeBehaviour(const Trajectory& trajectory, int ticks_per_window = kTicksPerWindow);
+  // The shortest run that gets one judged window: the transient plus one window.
+  double ShortestJudgedRunSeconds(double tick_seconds) const {
+    return criteria_.transient_seconds + kTicksPerWindow * tick_seconds;
+  }
+
+  static constexpr int kTicksPerWindow = 10;  // the telemetry window the knowledge base judges
 
   const CollectiveCriteria& criteria() const { return criteria_; }
 

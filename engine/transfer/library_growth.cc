@@ -38,6 +38,17 @@ Result<RobotDataset> RecordPresets(const std::vector<Preset>& presets, const Run
   return data;
 }
 
+std::string_view GrowthVerificationName(GrowthVerification verification) {
+  return verification == GrowthVerification::kGroundTruth ? "ground_truth" : "none";
+}
+
+std::optional<GrowthVerification> GrowthVerificationFromName(std::string_view name) {
+  for (GrowthVerification v : {GrowthVerification::kGroundTruth, GrowthVerification::kNone}) {
+    if (GrowthVerificationName(v) == name) return v;
+  }
+  return std::nullopt;
+}
+
 std::string_view GrowthStopName(GrowthStop stop) {
   switch (stop) {
     case GrowthStop::kBalanced: return "balanced";

@@ -22,6 +22,7 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -41,6 +42,8 @@ Result<RobotBehaviour> RecordBehaviour(const RunOnPlatform& run, std::string nam
 Result<RobotDataset> RecordPresets(const std::vector<Preset>& presets, const RunOnPlatform& run, int ticks);
 
 enum class GrowthVerification { kGroundTruth, kNone };
+std::string_view GrowthVerificationName(GrowthVerification verification);  // "ground_truth" / "none"
+std::optional<GrowthVerification> GrowthVerificationFromName(std::string_view name);
 
 struct GrowthSpec {
   LibraryOptions library;
@@ -66,9 +69,9 @@ struct GrowthIteration {
   // The knowledge base's share of structured rows of the tuned behaviour's run, through the library
   // it was tuned with: the library's own verdict, which the loop does not trust.
   double tuned_structured_fraction = 0.0;
-  // The ground truth's verdict on the run: its share of collective windows, and whether the behaviour
-  // was added as collective (with kNone, always, as the paper does).
-  double ground_truth_share = 0.0;
+  // The ground truth's verdict on the run: its share of collective windows (none with kNone), and
+  // whether the behaviour was added as collective (with kNone, always, as the paper does).
+  std::optional<double> ground_truth_share;
   bool added_as_collective = false;
   TransferLibrary library;  // built after this iteration's behaviour was added
 };

@@ -29,8 +29,10 @@ std::string_view BalanceName(SourceBalance balance);  // "class_balanced" / "rob
 std::optional<SourceBalance> BalanceFromName(std::string_view name);
 
 // How the 11 configuration parameters cross between the platforms.
-//  kAlgorithm1 (default): Algorithm 1 on the robot behaviours' configurations, like the temporal
-//    features (the paper). Measured best for one-shot libraries (README, "Transfer"). Its limit: a
+//  kAlgorithm1: Algorithm 1 on the robot behaviours' configurations, like the temporal features
+//    (the paper). It scored best by the library-judged measure for one-shot libraries, but tuned
+//    configurations it returns pin the robot (issue 12: every tuned Pioneer configuration came back
+//    with Ra = Rc = 2 m, Vmax = 1) and pile robots up, judged by the ground truth. Its limit: a
 //    parameter the random presets barely vary (the Sphero presets' Wa is 0–0.02) has a near-zero
 //    spread, so B2R sends every tuned value back into that sliver — with random behaviours only the
 //    iterative loop cannot leave the random region.
@@ -38,16 +40,17 @@ std::optional<SourceBalance> BalanceFromName(std::string_view name);
 //    both sides uniform over their bounds): exact inverse and never degenerate, but blind to the
 //    platforms' different scales (swarm size, arena, spacing), so radii come out too small for three
 //    Spheros in a 2 m arena.
-//  kGrounded: physical similarity between the platforms (neighbour density, the distance a speed
-//    unit covers per tick), then B2R's result projected onto what the robot's physics makes
-//    feasible (grounded_configuration.h). Needs no robot data and the robot's physics.
+//  kGrounded (default): physical similarity between the platforms (neighbour density, the distance
+//    a speed unit covers per tick), then B2R's result projected onto what the robot's physics makes
+//    feasible (grounded_configuration.h). Needs no robot data and the robot's physics. Measured best
+//    by the ground truth on both platforms (docs/results.md).
 enum class ConfigurationTransfer { kAlgorithm1, kBounds, kGrounded };
 std::string_view ConfigurationTransferName(ConfigurationTransfer c);  // "algorithm1" / "bounds" / "grounded"
 std::optional<ConfigurationTransfer> ConfigurationTransferFromName(std::string_view name);
 
 struct LibraryOptions {
   TransferOptions transfer;
-  ConfigurationTransfer configuration = ConfigurationTransfer::kAlgorithm1;
+  ConfigurationTransfer configuration = ConfigurationTransfer::kGrounded;
   FeatureView view = FeatureView::kRecognition;
   SourceBalance balance = SourceBalance::kClassBalanced;
 };

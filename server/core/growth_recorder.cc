@@ -46,9 +46,19 @@ Status GrowthRecorder::Record(const GrowthIteration& it, std::int64_t tuned_beha
     if (!added.ok()) return added.status();
     stored_version = *added;
     if (it.iteration > 0) {
-      Result<GrowthRecord> growth = t.AppendGrowth({0, platform, it.iteration, stored_version,
-                                                    it.library.random_behaviours, it.library.collective_behaviours,
-                                                    IterationMetrics(it, context_, tuned_behaviour_id).dump(), 0});
+      const std::string label = it.added_as_collective ? "collective" : "random";
+      // The behaviour was stored unlabelled before its run (JobRunner); the verdict labels it with
+      // the library built from it, so no version counts a behaviour the history does not judge.
+      Result<BehaviourRecord> labelled = t.LabelBehaviour(tuned_behaviour_id, label);
+      if (!labelled.ok()) return labelled.status();
+      GrowthRecord step{0, platform, it.iteration, stored_version,
+                        it.library.random_behaviours, it.library.collective_behaviours,
+                        IterationMetrics(it, context_, tuned_behaviour_id).dump(), 0};
+      step.label = label;
+      step.ground_truth_share = it.ground_truth_share;
+      step.library_structured_fraction = it.tuned_structured_fraction;
+      step.explored = it.explored;
+      Result<GrowthRecord> growth = t.AppendGrowth(std::move(step));
       if (!growth.ok()) return growth.status();
     }
     // Last, so a job finished meanwhile (cancelled, failed) refuses the whole iteration.

@@ -1,9 +1,11 @@
 // GrowthRecorder: where a growth job's engine loop (GrowLibrary) stores each iteration. The tuned
-// behaviour and its telemetry are already stored (the job stores a behaviour before a gateway runs
-// it, and the gateway's windows as they arrive); one iteration is then one transaction — the rebuilt
-// library as a new active version, a growth-history row naming the tuned behaviour, and the job's
-// progress — so a crash, a cancelled job or a failed write leaves whole iterations only: every stored
-// version is one the loop completed, and the history never names a version that is not there.
+// behaviour and its telemetry are already stored (the job stores a behaviour, unlabelled, before a
+// gateway runs it, and the gateway's windows as they arrive); one iteration is then one transaction —
+// the tuned behaviour labelled with the loop's verdict, the rebuilt library as a new active version,
+// a growth-history row naming the tuned behaviour and how it was judged, and the job's progress — so
+// a crash, a cancelled job or a failed write leaves whole iterations only: every stored version is
+// one the loop completed, the history never names a version that is not there, and a behaviour whose
+// iteration did not complete stays unlabelled, out of every library.
 #pragma once
 
 #include <cstdint>

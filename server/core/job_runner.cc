@@ -1,10 +1,12 @@
 #include "server/core/job_runner.h"
 
 #include <cmath>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 
 #include "engine/common/rng.h"
 #include "engine/platform/param_sampling.h"
+#include "engine/recognition/ground_truth.h"
 #include "engine/transfer/library_growth.h"
 #include "server/core/growth_recorder.h"
 #include "server/core/library_versions.h"
@@ -32,12 +34,19 @@ std::string SpecJson(const GrowthRequest& r, int ticks) {
                                 {"max_steps", r.max_steps},
                                 {"tune_budget", r.tune_budget},
                                 {"seed", r.seed},
+                                {"verification", GrowthVerificationName(r.verification)},
                                 {"configuration", ConfigurationTransferName(r.options.configuration)},
                                 {"mode", ModeName(r.options.transfer.mode)},
                                 {"selection", SelectionName(r.options.transfer.selection)},
                                 {"view", ViewName(r.options.view)},
                                 {"balance", BalanceName(r.options.balance)}}
       .dump();
+}
+
+std::string Seconds(double seconds) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", seconds);
+  return text;
 }
 
 // Control ticks a run of `seconds` takes; one run must fit one telemetry window.
@@ -54,6 +63,22 @@ Result<int> TicksFor(double seconds, const PlatformDescription& platform) {
                                    " frames one run may report");
   }
   return static_cast<int>(ticks);
+}
+
+// "balanced after 6 iterations; 2 rejected by the ground truth".
+std::string StopMessage(const GrowthResult& grown, const GrowthSpec& spec) {
+  const std::string after = " after " + std::to_string(grown.iterations) + " iterations";
+  const std::string judged = spec.verification == GrowthVerification::kNone
+                                 ? "; unverified (the paper's loop)"
+                                 : "; " + std::to_string(grown.rejected) + " rejected by the ground truth";
+  switch (grown.stop) {
+    case GrowthStop::kBalanced: return "balanced" + after + judged;
+    case GrowthStop::kRejections:
+      return "stopped unbalanced" + after + ": the last " + std::to_string(spec.max_rejections_in_a_row) +
+             " tuned behaviours failed the ground truth" + judged;
+    case GrowthStop::kIterationCap: break;
+  }
+  return "stopped at max_steps unbalanced" + after + judged;
 }
 
 }  // namespace
@@ -83,6 +108,20 @@ Result<JobRecord> JobRunner::StartGrowth(std::string_view platform, const Growth
   }
   if (request.tune_budget < 1 || request.tune_budget > kMaxTuneBudget) {
     return Status::InvalidArgument("tune_budget must be within [1, " + std::to_string(kMaxTuneBudget) + "]");
+  }
+  if (request.verification == GrowthVerification::kGroundTruth) {
+    Result<GroundTruth> judge = GroundTruth::For(*description);
+    if (!judge.ok()) {
+      return Status::FailedPrecondition("verified growth on platform " + std::string(platform) +
+                                        " needs the ground truth: " + judge.status().message() +
+                                        "; describe its collective criteria or ask for verification none");
+    }
+    const double shortest = judge->ShortestJudgedRunSeconds(description->tick_seconds);
+    if (*ticks * description->tick_seconds < shortest - 1e-9) {
+      return Status::InvalidArgument("run_seconds: a verified growth run on platform " + std::string(platform) +
+                                     " must last at least " + Seconds(shortest) +
+                                     " s (the ground truth's transient plus one judged window)");
+    }
   }
   if (!gateways_.HasGateway(platform)) {
     return Status::FailedPrecondition("no gateway connected for platform " + std::string(platform));
@@ -186,15 +225,13 @@ void JobRunner::RunGrowth(GrowthPlan& plan, Worker& worker) {
   spec.ticks_per_behaviour = plan.ticks;
   spec.max_iterations = plan.request.max_steps;
   spec.seed = plan.request.seed;
-  // The paper's unverified loop until the store can label a tuned behaviour after its run: the job
-  // files each run under a behaviour stored as collective before its RunJob goes out (issue 12).
-  spec.verification = GrowthVerification::kNone;
-  spec.explore_every = 0;
+  spec.verification = plan.request.verification;
+  if (spec.verification == GrowthVerification::kNone) spec.explore_every = 0;  // the paper's loop, literally
   const TunerFactory comot = [&](uint64_t) { return std::make_unique<ComotTuner>(artefacts_.policy); };
   const Result<GrowthResult> grown =
       !drawn.ok() ? Result<GrowthResult>(drawn)
                   : GrowLibrary(artefacts_.source_statistics, plan.initial.data, plan.platform,
-                                run_as("tuned", "collective"), comot, artefacts_.knowledge_base, spec,
+                                run_as("tuned", "unlabelled"), comot, artefacts_.knowledge_base, spec,
                                 [&](const GrowthIteration& iteration, const RobotDataset&) -> Status {
                                   if (cancelled()) return Status::Cancelled("job " + id + " was cancelled");
                                   return recorder.Record(iteration, last_run_behaviour_id, data_windows);
@@ -202,6 +239,10 @@ void JobRunner::RunGrowth(GrowthPlan& plan, Worker& worker) {
 
   nlohmann::json result = {
       {"library_version", nullptr}, {"steps", recorder.iterations()}, {"balanced", grown.ok() && grown->balanced}};
+  if (grown.ok()) {
+    result["rejected"] = grown->rejected;
+    result["stop"] = GrowthStopName(grown->stop);
+  }
   if (recorder.last_version()) result["library_version"] = *recorder.last_version();
   if (Result<PlatformInfo> info = platforms_.GetPlatform(platform); info.ok()) {
     result["counts"] = {{"random", info->behaviours.random},
@@ -214,7 +255,7 @@ void JobRunner::RunGrowth(GrowthPlan& plan, Worker& worker) {
   if (grown.ok()) {
     final_update.state = "succeeded";
     final_update.progress = 1.0;
-    final_update.message = (grown->balanced ? "balanced" : "stopped at max_steps unbalanced") + after;
+    final_update.message = StopMessage(*grown, spec);
   } else if (grown.status().code() == Status::Code::kCancelled) {
     final_update.state = "cancelled";
     final_update.message = "cancelled" + after;

@@ -31,6 +31,7 @@
 #include <vector>
 
 #include "engine/common/status.h"
+#include "engine/transfer/library_growth.h"
 #include "engine/transfer/transfer_library.h"
 #include "server/core/core_observer.h"
 #include "server/core/gateway_hub.h"
@@ -50,6 +51,9 @@ struct GrowthRequest {
   int max_steps = 50;                    // 1 … 1000; the loop also stops when the counts balance
   int tune_budget = kDefaultTuneBudget;  // 1 … kMaxTuneBudget CoMoT steps per tuned behaviour
   std::uint64_t seed = 1;                // drawn behaviours, tuning swarms and placements derive from it
+  // kGroundTruth judges each tuned behaviour on the robots and explores (engine/transfer/
+  // library_growth.h); kNone is the paper's loop, which adds every tuned behaviour as collective.
+  GrowthVerification verification = GrowthVerification::kGroundTruth;
 };
 
 class JobRunner {
@@ -63,8 +67,9 @@ class JobRunner {
 
   // Starts a growth job and returns it (queued; its worker moves it to running at once).
   // INVALID_ARGUMENT for bad request fields; FAILED_PRECONDITION when no gateway of the platform is
-  // connected, a growth job of the platform is already running, or there is nothing to start from
-  // (no stored random behaviour with telemetry and none to draw).
+  // connected, a growth job of the platform is already running, there is nothing to start from
+  // (no stored random behaviour with telemetry and none to draw), or verification is asked for on a
+  // platform whose description has no collective criteria.
   Result<JobRecord> StartGrowth(std::string_view platform, const GrowthRequest& request);
 
   // Asks a running job to stop (FAILED_PRECONDITION for a finished one); returns it as it is now.

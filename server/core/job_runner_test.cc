@@ -11,7 +11,9 @@
 #include <thread>
 #include <nlohmann/json.hpp>
 
+#include "engine/recognition/ground_truth.h"
 #include "server/core/core_test_support.h"
+#include "server/core/stored_frames.h"
 
 namespace comot {
 namespace {
@@ -69,9 +71,16 @@ class GrowthTest : public CoreTest {
 
   RecordingObserver observer_;
 
+  // Verified growth (the default) judges each run after the ground truth's 10 s transient: 15 s
+  // runs give it two windows.
   GrowthRequest Request() {
     GrowthRequest request;
-    request.run_seconds = kTestTicks * 0.25;
+    request.run_seconds = 15.0;
+    return request;
+  }
+  GrowthRequest PaperRequest() {
+    GrowthRequest request = Request();
+    request.verification = GrowthVerification::kNone;
     return request;
   }
 
@@ -113,7 +122,10 @@ class GrowthTest : public CoreTest {
     for (const GrowthRecord& row : rows) {
       const auto tuned_id = nlohmann::json::parse(row.metrics_json)["tuned_behaviour_id"].get<std::int64_t>();
       EXPECT_EQ(store().GetBehaviour(tuned_id)->window_count, 1) << "iteration " << row.iteration;
+      EXPECT_EQ(store().GetBehaviour(tuned_id)->label, row.label) << "iteration " << row.iteration;
     }
+    // A run whose iteration never completed keeps its behaviour unlabelled, out of every library.
+    EXPECT_EQ(core().platforms().GetPlatform(kSphero)->behaviours.unlabelled, static_cast<int>(unfinished_runs));
     for (size_t i = 1; i < versions.size(); ++i) {
       EXPECT_EQ(versions[i].record.window_count, static_cast<std::int64_t>(6 + i)) << "version " << i + 1;
     }
@@ -154,7 +166,7 @@ TEST_F(GrowthTest, StartingChecksItsPreconditions) {
   EXPECT_TRUE(core().jobs().ListJobs()->empty());
 }
 
-TEST_F(GrowthTest, GrowthTunesEveryRandomBehaviourUntilTheCountsBalance) {
+TEST_F(GrowthTest, ThePapersLoopTunesEveryRandomBehaviourUntilTheCountsBalance) {
   std::vector<double> progress_at_run;  // the job's progress whenever the gateway is asked to run
   std::string job_id;
   std::vector<RunJob> runs;
@@ -163,7 +175,7 @@ TEST_F(GrowthTest, GrowthTunesEveryRandomBehaviourUntilTheCountsBalance) {
     runs.push_back(job);
     return true;
   });
-  Result<JobRecord> started = core().jobs().StartGrowth(kSphero, Request());
+  Result<JobRecord> started = core().jobs().StartGrowth(kSphero, PaperRequest());
   ASSERT_TRUE(started.ok()) << started.status().message();
   job_id = started->id;
   EXPECT_EQ(started->kind, "grow");
@@ -229,6 +241,74 @@ TEST_F(GrowthTest, GrowthTunesEveryRandomBehaviourUntilTheCountsBalance) {
   EXPECT_EQ(Versions(), 7u);
   EXPECT_EQ(GrowthRows(), 6u);
   ASSERT_EQ(core().jobs().ListJobs("succeeded")->size(), 1u);
+}
+
+// The default loop: each tuned behaviour is stored unlabelled, run, judged by the ground truth on
+// its own telemetry and labelled with that verdict in the iteration's transaction; the history
+// keeps the verdict beside the library's own opinion, and every third step explores.
+TEST_F(GrowthTest, VerifiedGrowthLabelsEachTunedBehaviourByTheGroundTruthOfItsRun) {
+  SimulatedSpheroGateway gateway(core());
+  Result<JobRecord> started = core().jobs().StartGrowth(kSphero, Request());
+  ASSERT_TRUE(started.ok()) << started.status().message();
+  EXPECT_EQ(nlohmann::json::parse(started->spec_json)["verification"], "ground_truth");
+  const JobRecord done = WaitUntilFinal(started->id);
+  ASSERT_EQ(done.state, "succeeded") << done.message;
+  ExpectWholeIterations(started->id);
+
+  Result<GroundTruth> judge = GroundTruth::For(SpheroPlatform());
+  ASSERT_TRUE(judge.ok());
+  const std::vector<GrowthRecord> rows = *core().libraries().GrowthHistory(kSphero);
+  ASSERT_FALSE(rows.empty());
+  int rejected = 0, collective = 0;
+  for (const GrowthRecord& row : rows) {
+    SCOPED_TRACE("iteration " + std::to_string(row.iteration));
+    const nlohmann::json metrics = nlohmann::json::parse(row.metrics_json);
+    // The verdict is the ground truth's on the stored window, recomputed here from the store.
+    const std::vector<TelemetryWindow> windows =
+        *store().ListWindows(kSphero, metrics["tuned_behaviour_id"].get<std::int64_t>());
+    ASSERT_EQ(windows.size(), 1u);
+    Result<Trajectory> run = DecodeWindowTrajectory(windows[0]);
+    ASSERT_TRUE(run.ok());
+    const BehaviourVerdict verdict = judge->JudgeBehaviour(*run);
+    ASSERT_TRUE(row.ground_truth_share.has_value());
+    EXPECT_DOUBLE_EQ(*row.ground_truth_share, verdict.collective_share());
+    EXPECT_EQ(row.label, verdict.collective ? "collective" : "random");
+    EXPECT_EQ(row.explored, row.iteration % 3 == 0);
+    EXPECT_EQ(metrics["tuned_from"] == "uniform draw", row.explored);
+    EXPECT_EQ(row.library_structured_fraction, metrics["tuned_structured_fraction"].get<double>());
+    (verdict.collective ? collective : rejected) += 1;
+    EXPECT_EQ(row.collective_count, collective);  // the library counts only what passed
+    EXPECT_EQ(row.random_count, 6 + rejected);
+  }
+  const nlohmann::json result = nlohmann::json::parse(done.result_json);
+  EXPECT_EQ(result["rejected"], rejected);
+  EXPECT_THAT(done.message, HasSubstr(std::to_string(rejected) + " rejected by the ground truth"));
+  // Grounded transfer tunes Sphero behaviours that swarm (docs/results.md): this run balances.
+  EXPECT_EQ(result["stop"], "balanced") << done.message;
+  EXPECT_GT(collective, 0);
+  EXPECT_EQ(core().platforms().GetPlatform(kSphero)->behaviours.collective, 6 + collective);
+}
+
+TEST_F(GrowthTest, VerifiedGrowthNeedsCriteriaAndRunsLongEnoughToJudge) {
+  SimulatedSpheroGateway gateway(core());
+  GrowthRequest short_runs = Request();
+  short_runs.run_seconds = 12.0;  // the 10 s transient plus less than one 2.5 s window
+  const Status too_short = core().jobs().StartGrowth(kSphero, short_runs).status();
+  EXPECT_EQ(too_short.code(), Status::Code::kInvalidArgument);
+  EXPECT_THAT(too_short.message(), HasSubstr("must last at least 12.5 s"));
+  short_runs.verification = GrowthVerification::kNone;  // the paper's loop judges nothing
+  Result<JobRecord> unverified = core().jobs().StartGrowth(kSphero, short_runs);
+  ASSERT_TRUE(unverified.ok()) << unverified.status().message();
+  EXPECT_EQ(WaitUntilFinal(unverified->id).state, "succeeded");
+
+  PlatformDescription unjudged = SpheroPlatform();
+  unjudged.name = "unjudged";
+  unjudged.collective = CollectiveCriteria{};
+  ASSERT_TRUE(core().platforms().CreatePlatform(unjudged).ok());
+  const Status no_criteria = core().jobs().StartGrowth("unjudged", Request()).status();
+  EXPECT_EQ(no_criteria.code(), Status::Code::kFailedPrecondition);
+  EXPECT_THAT(no_criteria.message(), HasSubstr("describe its collective criteria or ask for verification none"));
+  EXPECT_EQ(core().jobs().ListJobs()->size(), 1u);
 }
 
 TEST_F(GrowthTest, ACancelledJobKeepsTheIterationsItStored) {

@@ -14,6 +14,7 @@ LibraryVersionRecord VersionRecordOf(const TransferLibrary& library, std::string
   record.selection = std::string(SelectionName(library.options.transfer.selection));
   record.source_statistics_id = library.source_statistics_id;
   record.balance = std::string(BalanceName(library.options.balance));
+  record.configuration = std::string(ConfigurationTransferName(library.options.configuration));
   record.source_structured_share = library.source_structured_share;
   record.random_count = library.random_behaviours;
   record.collective_count = library.collective_behaviours;

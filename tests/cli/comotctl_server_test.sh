@@ -124,8 +124,11 @@ expect "jobs list empty" 0 "^id +kind +platform +state" -- "$ctl" server jobs li
 gateway_pid=$!
 for _ in $(seq 1 100); do grep -q "^registered" "$work/gateway.log" && break; sleep 0.1; done
 grow=("$ctl" server library grow --platform spherobolt --tune-budget 2 --seed 3 "${auth[@]}")
+expect "grow too short to verify" 4 "server: INVALID_ARGUMENT: run_seconds: .*at least 12.5 s" -- \
+  "${grow[@]}" --max-steps 2 --run-seconds 5
+expect "grow unknown verification" 2 "verification" -- "${grow[@]}" --verification maybe
 expect "grow and watch" 0 "GROW_LIBRARY on spherobolt, SUCCEEDED 100 %" -- \
-  "${grow[@]}" --max-steps 2 --run-seconds 5 --watch
+  "${grow[@]}" --max-steps 2 --run-seconds 15 --watch
 job=$(sed -n 's/^started growth job \([^ ]*\) on spherobolt$/\1/p' "$work/last.out")
 expect "jobs show" 0 "^job $job: GROW_LIBRARY on spherobolt, SUCCEEDED 100 %" -- "$ctl" server jobs show "$job" "${auth[@]}"
 expect "jobs watch finished" 0 "SUCCEEDED" -- "$ctl" server jobs watch "$job" "${auth[@]}"
@@ -133,8 +136,13 @@ expect "jobs watch json" 0 '"state":"SUCCEEDED","progress":1' -- "$ctl" server j
 expect "jobs list" 0 "^$job +GROW_LIBRARY +spherobolt +SUCCEEDED +100 %" -- "$ctl" server jobs list "${auth[@]}"
 expect "jobs list filtered json" 0 '"jobs":\[\]' -- "$ctl" --json server jobs list --platform spherobolt --state running "${auth[@]}"
 expect "cancel finished job" 6 "server: FAILED_PRECONDITION" -- "$ctl" server jobs cancel "$job" "${auth[@]}"
-expect "growth history" 0 "^[0-9]+ +1 +" -- "$ctl" server library history --platform spherobolt "${auth[@]}"
-expect "grown version" 0 " grow " -- "$ctl" server library versions --platform spherobolt "${auth[@]}"
+# Each step shows the ground truth's share of collective windows beside the library's own f.
+expect "growth history" 0 "^[0-9]+ +1 +.* [0-9]+ +[01]\.[0-9]{2} +[01]\.[0-9]{2} +(collective|random) " -- \
+  "$ctl" server library history --platform spherobolt "${auth[@]}"
+expect "grown version" 0 " grow .* grounded " -- "$ctl" server library versions --platform spherobolt "${auth[@]}"
+expect "grow unverified" 0 "GROW_LIBRARY on spherobolt, SUCCEEDED 100 %" -- \
+  "${grow[@]}" --max-steps 1 --run-seconds 5 --verification none --watch
+expect "unverified history" 0 " unverified " -- "$ctl" server library history --platform spherobolt "${auth[@]}"
 expect "grow long" 0 "^started growth job" -- "${grow[@]}" --max-steps 50 --run-seconds 60
 long_job=$(sed -n 's/^started growth job \([^ ]*\) on spherobolt$/\1/p' "$work/last.out")
 expect "grow while growing" 6 "server: FAILED_PRECONDITION: .*already running" -- "${grow[@]}"

@@ -274,7 +274,8 @@ TEST(LibraryGrowth, VerifiedGrowthAddsOnlyWhatTheGroundTruthCallsCollective) {
         if (it.iteration == 0) return Status::Ok();
         const RobotBehaviour& added = data.behaviours.back();
         EXPECT_EQ(added.collective, it.added_as_collective);
-        EXPECT_EQ(it.added_as_collective, it.ground_truth_share >= Sphero().collective.min_window_share);
+        EXPECT_EQ(it.added_as_collective,
+                  it.ground_truth_share.value_or(-1.0) >= Sphero().collective.min_window_share);
         EXPECT_EQ(it.explored, it.iteration % 3 == 0) << it.iteration;
         EXPECT_EQ(it.tuned_from == "uniform draw", it.explored);
         accepted += it.added_as_collective ? 1 : 0;
