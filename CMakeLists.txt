@@ -47,6 +47,7 @@ if(COMOT_BUILD_GATEWAYS)
   add_subdirectory(robot_gateways/pioneer_sim)
 endif()
 add_subdirectory(server)
+add_subdirectory(experiments)
 add_subdirectory(clients)
 
 if(COMOT_BUILD_TESTS)

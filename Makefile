@@ -11,7 +11,7 @@ DEBIAN_TEST_PACKAGES := curl
 COMOTCTL := $(BUILD_DIR)/clients/comotctl/comotctl
 
 .PHONY: deps test-deps print-debian-packages build run test bench knowledge-base policy \
-        source-statistics comot-report paper clean
+        source-statistics comot-report paper outcomes clean
 
 # install_missing PACKAGES: installs the ones dpkg does not have, as root or through sudo. Without
 # root and sudo, or when apt-get fails (no network), it stops with one line naming the packages and
@@ -89,6 +89,11 @@ comot-report: build
 # docs/results.md with its figures.
 paper: build
 	$(COMOTCTL) paper --out docs/results.md
+
+# Do tuned robots swarm? Every method's tuned random configurations judged by the library-free
+# ground truth, on both Pioneer deployments and the Sphero, 5 seeds: docs/outcomes.md (issue 12).
+outcomes: build
+	$(COMOTCTL) outcomes --out docs/outcomes.md
 
 clean:
 	rm -rf $(BUILD_DIR)

@@ -33,6 +33,7 @@ add_library(comot_engine STATIC
   transfer/library_growth.cc
   transfer/robot_data.cc
   transfer/robot_recognition.cc
+  transfer/live_robot_tuning.cc
   transfer/robot_tuning.cc
   transfer/source_statistics.cc
   transfer/transfer_library.cc

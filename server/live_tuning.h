@@ -1,12 +1,7 @@
-// LiveTuning: CoMoT with the robots in the loop — the TuningService's TuneLive without gRPC.
-//
-// The tuner runs in boid space exactly as in offline tuning (LibraryTuner), but its evaluator is the
-// client's robots: each configuration it tries is mapped to the robot (B2R) and proposed, the client
-// runs it and answers with the window its robots produced, and that window is judged as the server
-// judges every robot window — its temporal features mapped into boid space by the library (R2B) and
-// classified by the knowledge base, f → reward 5(2f − 1). The session ends when an observed reward
-// reaches the target (converged) or after max_steps proposals; the answer is the best-rewarded
-// configuration observed.
+// LiveTuning: CoMoT with the robots in the loop — the TuningService's TuneLive without gRPC: the
+// engine's loop (engine/transfer/live_robot_tuning.h) through a stored library version, with the
+// client's robots answering each proposal with the window they produced, checked by the telemetry
+// rules.
 //
 // This sits beside server/core rather than in it because it is driven by a stream: the session owns
 // the request thread for as long as the robots take.
@@ -18,6 +13,7 @@
 
 #include "engine/common/status.h"
 #include "engine/platform/swarm_platform.h"
+#include "engine/transfer/live_robot_tuning.h"
 #include "server/core/core_observer.h"
 #include "server/core/service_core.h"
 
@@ -26,7 +22,6 @@ namespace comot::server {
 inline constexpr int kMaxLiveSteps = 100;
 inline constexpr int kDefaultLiveSteps = 10;
 inline constexpr double kDefaultTargetReward = 4.0;  // f ≥ 0.9
-inline constexpr int kTicksPerLiveWindow = 10;
 
 struct LiveTuningStart {
   std::string platform;
@@ -36,20 +31,8 @@ struct LiveTuningStart {
   double target_reward = kDefaultTargetReward;  // [−5, 5]
 };
 
-struct LiveProposal {
-  int step = 0;  // 1, 2, …
-  SwarmParams robot_params;
-  SwarmParams boid_params;
-  double run_seconds = 0.0;  // ten control ticks of the platform
-  std::optional<double> last_reward;
-};
-
-struct LiveTuningResult {
-  bool converged = false;
-  SwarmParams robot_params;  // the best-rewarded configuration observed
-  SwarmParams boid_params;
-  std::vector<double> reward_trace;
-  int steps = 0;
+struct LiveSession {
+  LiveTuningResult tuning;
   int library_version = 0;
 };
 
@@ -68,7 +51,7 @@ class LiveTuningClient {
 // INVALID_ARGUMENT for a start out of range, FAILED_PRECONDITION when the platform has no library.
 // Afterwards the client's errors end it, and so do frames that break the telemetry rules
 // (INVALID_ARGUMENT naming "observation.frames[…]"). A finished session is reported to `observer`.
-Result<LiveTuningResult> RunLiveTuning(ServiceCore& core, const LiveTuningStart& start, LiveTuningClient& client,
+Result<LiveSession> RunLiveTuning(ServiceCore& core, const LiveTuningStart& start, LiveTuningClient& client,
                                        CoreObserver& observer);
 
 }  // namespace comot::server

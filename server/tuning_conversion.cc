@@ -56,13 +56,14 @@ void ToProto(const LiveProposal& proposal, v1::TuneLiveProposal* out) {
   if (proposal.last_reward) out->set_last_reward(*proposal.last_reward);
 }
 
-void ToProto(const LiveTuningResult& result, v1::TuneLiveResult* out) {
+void ToProto(const LiveSession& session, v1::TuneLiveResult* out) {
+  const LiveTuningResult& result = session.tuning;
   out->set_converged(result.converged);
   ToProto(result.robot_params, out->mutable_robot_params());
   ToProto(result.boid_params, out->mutable_boid_params());
   for (double reward : result.reward_trace) out->add_reward_trace(reward);
   out->set_steps(static_cast<std::uint32_t>(result.steps));
-  out->set_library_version(result.library_version);
+  out->set_library_version(session.library_version);
 }
 
 }  // namespace comot::server

@@ -15,6 +15,6 @@ void ToProto(const TuneOutcome& outcome, v1::TuneResponse* out);
 
 Result<LiveTuningStart> LiveStartFromProto(const v1::TuneLiveStart& start);
 void ToProto(const LiveProposal& proposal, v1::TuneLiveProposal* out);
-void ToProto(const LiveTuningResult& result, v1::TuneLiveResult* out);
+void ToProto(const LiveSession& session, v1::TuneLiveResult* out);
 
 }  // namespace comot::server

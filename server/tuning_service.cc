@@ -58,7 +58,7 @@ grpc::Status TuningService::TuneLive(grpc::ServerContext* context, LiveStream* s
   Result<LiveTuningStart> start = LiveStartFromProto(first.start());
   if (!start.ok()) return ToGrpcStatus(start.status());
   StreamedRobots robots(*stream);
-  Result<LiveTuningResult> result = RunLiveTuning(core_, *start, robots, observer_);
+  Result<LiveSession> result = RunLiveTuning(core_, *start, robots, observer_);
   if (!result.ok()) return ToGrpcStatus(result.status());
   v1::TuneLiveServerMessage last;
   ToProto(*result, last.mutable_result());

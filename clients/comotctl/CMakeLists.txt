@@ -3,6 +3,7 @@ add_executable(comotctl
   cli_support.cc
   dataset_command.cc
   knowledge_base_command.cc
+  outcomes_command.cc
   paper_command.cc
   paper_experiment.cc
   paper_report.cc
@@ -13,7 +14,7 @@ add_executable(comotctl
   svg_chart.cc
   transfer_command.cc
 )
-target_link_libraries(comotctl PRIVATE comot_engine comot_sphero comot_bundled_data CLI11::CLI11)
+target_link_libraries(comotctl PRIVATE comot_engine comot_experiments comot_sphero comot_bundled_data CLI11::CLI11)
 comot_warnings(comotctl)
 if(COMOT_BUILD_GATEWAYS)
   target_link_libraries(comotctl PRIVATE comot_pioneer_sim)

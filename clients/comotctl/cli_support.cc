@@ -3,6 +3,10 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
+#include <exception>
+#include <mutex>
+#include <thread>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -168,6 +172,27 @@ std::string Table::Render() const {
     }
   }
   return out;
+}
+
+void RunParallel(size_t tasks, int threads, const std::function<void(size_t)>& run) {
+  std::atomic<size_t> next{0};
+  std::mutex failure_mutex;
+  std::exception_ptr failure;
+  const auto work = [&] {
+    for (size_t i = next++; i < tasks; i = next++) {
+      try {
+        run(i);
+      } catch (...) {
+        const std::lock_guard lock(failure_mutex);
+        if (!failure) failure = std::current_exception();
+        next = tasks;
+      }
+    }
+  };
+  std::vector<std::thread> workers;
+  for (int t = 0; t < threads; ++t) workers.emplace_back(work);
+  for (std::thread& w : workers) w.join();
+  if (failure) std::rethrow_exception(failure);
 }
 
 std::string Fixed(double value, int decimals) {

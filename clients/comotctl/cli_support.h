@@ -86,6 +86,9 @@ class Table {
   std::vector<std::vector<std::string>> rows_;
 };
 
+// Runs task 0 … n−1 on `threads` workers; the first failure stops the rest and is rethrown.
+void RunParallel(size_t tasks, int threads, const std::function<void(size_t)>& run);
+
 std::string Fixed(double value, int decimals);
 std::string FormatSeconds(double seconds);
 std::string FormatParams(const SwarmParams& params);

@@ -35,6 +35,7 @@ void AddPolicyCommands(CLI::App& app, const GlobalOptions& global);
 void AddPlatformCommands(CLI::App& app, const GlobalOptions& global);
 void AddTransferCommands(CLI::App& app, const GlobalOptions& global);
 void AddPaperCommands(CLI::App& app, const GlobalOptions& global);
+void AddOutcomeCommands(CLI::App& app, const GlobalOptions& global);
 void AddServerCommands(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace comot::cli

@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   comot::cli::AddPlatformCommands(app, global);
   comot::cli::AddTransferCommands(app, global);
   comot::cli::AddPaperCommands(app, global);
+  comot::cli::AddOutcomeCommands(app, global);
   comot::cli::AddServerCommands(app, global);
   try {
     app.parse(argc, argv);

@@ -269,15 +269,6 @@ class SeedRun {
 
 }  // namespace
 
-std::string ExtractionName(Extraction extraction) {
-  switch (extraction) {
-    case Extraction::kNone: return "no transfer";
-    case Extraction::kOneShot: return "one-shot";
-    case Extraction::kIterative: return "iterative";
-  }
-  return "no transfer";
-}
-
 std::string OptionsLabel(const LibraryOptions& o) {
   return std::string(ModeName(o.transfer.mode)) + " " + std::string(SelectionName(o.transfer.selection)) + " " +
          std::string(ViewName(o.view)) + " " + std::string(ConfigurationTransferName(o.configuration));

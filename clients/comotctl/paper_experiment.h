@@ -16,11 +16,12 @@
 #include "engine/transfer/source_statistics.h"
 #include "engine/transfer/transfer_library.h"
 #include "engine/tuning/comot_policy.h"
+#include "experiments/extraction.h"
 
 namespace comot::cli {
 
-enum class Extraction { kNone, kOneShot, kIterative };
-std::string ExtractionName(Extraction extraction);  // "no transfer" / "one-shot" / "iterative"
+using experiments::Extraction;
+using experiments::ExtractionName;
 
 // How robot data reaches the knowledge base and CoMoT: no library, or a library extracted one way
 // with some options.

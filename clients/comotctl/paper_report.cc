@@ -10,63 +10,19 @@
 #include "clients/comotctl/platforms.h"
 #include "clients/comotctl/svg_chart.h"
 #include "engine/common/quantile.h"
+#include "experiments/markdown.h"
+#include "experiments/paper_reference.h"
 
 namespace comot::cli {
 namespace {
 
-// Values over seeds (or presets × seeds): mean ± sample standard deviation.
-class Sample {
- public:
-  void Add(double v) { values_.push_back(v); }
-  bool empty() const { return values_.empty(); }
-  double Mean() const {
-    double sum = 0.0;
-    for (double v : values_) sum += v;
-    return empty() ? 0.0 : sum / static_cast<double>(values_.size());
-  }
-  double Sd() const {
-    if (values_.size() < 2) return 0.0;
-    const double m = Mean();
-    double ss = 0.0;
-    for (double v : values_) ss += (v - m) * (v - m);
-    return std::sqrt(ss / static_cast<double>(values_.size() - 1));
-  }
-  double Min() const { return empty() ? 0.0 : *std::min_element(values_.begin(), values_.end()); }
-  double Max() const { return empty() ? 0.0 : *std::max_element(values_.begin(), values_.end()); }
-  // "m ± sd", values multiplied by `scale` first (e.g. 100 for percentages).
-  std::string Show(int decimals, double scale = 1.0) const {
-    return Fixed(scale * Mean(), decimals) + " ± " + Fixed(scale * Sd(), decimals);
-  }
+using experiments::PaperCoverage;
+using experiments::PaperRecognition;
+using experiments::PaperTable3;
+using experiments::PaperTunedReward;
 
- private:
-  std::vector<double> values_;
-};
-
-class MdTable {
- public:
-  explicit MdTable(std::vector<std::string> header) : header_(std::move(header)) {}
-  void Add(std::vector<std::string> row) { rows_.push_back(std::move(row)); }
-  std::string Render() const {
-    std::string out = Row(header_) + "|";
-    for (size_t i = 0; i < header_.size(); ++i) out += "---|";
-    out += "\n";
-    for (const auto& r : rows_) out += Row(r);
-    return out + "\n";
-  }
-
- private:
-  static std::string Row(const std::vector<std::string>& cells) {
-    std::string out = "|";
-    for (const std::string& c : cells) {
-      std::string escaped;  // feature names such as |A| would end the cell
-      for (char ch : c) escaped += ch == '|' ? std::string("\\|") : std::string(1, ch);
-      out += " " + escaped + " |";
-    }
-    return out + "\n";
-  }
-  std::vector<std::string> header_;
-  std::vector<std::vector<std::string>> rows_;
-};
+using experiments::MdTable;
+using experiments::Sample;
 
 const std::vector<std::string> kPalette = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
                                            "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
@@ -74,34 +30,6 @@ const std::vector<std::string> kPalette = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d6
 std::string PlatformTitle(const std::string& platform) {
   return platform == "pioneer" ? "Pioneer 3-DX (Bullet simulation, 8 robots, 10 Hz)"
                                : "Sphero BOLT (simulation, 3 robots, 0.25 s ticks)";
-}
-
-// ---- the paper's numbers -------------------------------------------------------------------
-
-struct PaperRecognition {
-  std::string one_shot, iterative;  // Table 3: accuracy, precision, recall
-};
-PaperRecognition PaperTable3(const std::string& platform) {
-  if (platform == "pioneer") return {"98.12 ± 0.68 %, 0.96 ± 0.17, 0.99 ± 0.01", "99.65 ± 0.22 %, 0.98 ± 0.12, 0.99 ± 0.01"};
-  return {"93.25 ± 2.28 %, 0.90 ± 0.25, 0.92 ± 0.41", "100.00 ± 0.00 %, 1.00 ± 0.00, 1.00 ± 0.00"};
-}
-
-// Fig. 8–9: the mean cumulative reward over the six random presets (the text's figures).
-std::string PaperReward(const std::string& platform, Extraction e) {
-  if (platform == "pioneer") {
-    return e == Extraction::kNone ? "353.61 ± 31.30" : e == Extraction::kOneShot ? "465.12 ± 4.64" : "478.16 ± 4.62";
-  }
-  return e == Extraction::kNone ? "not possible" : e == Extraction::kOneShot ? "389 ± 6.88" : "419.75 ± 5.91";
-}
-
-// Table 4: coverage % and minutes to it of the iteratively tuned behaviours.
-std::pair<double, double> PaperCoverage(const std::string& preset) {
-  static const std::map<std::string, std::pair<double, double>> table = {
-      {"PR1", {92, 3.91}}, {"PR2", {100, 3.21}}, {"PR3", {92, 4.30}}, {"PR4", {86, 3.21}},
-      {"PR5", {90, 4.50}}, {"PR6", {96, 4.54}}, {"SR1", {92, 0.25}}, {"SR2", {100, 0.26}},
-      {"SR3", {100, 0.22}}, {"SR4", {88, 0.26}}, {"SR5", {97, 0.24}}, {"SR6", {97, 0.26}}};
-  const auto it = table.find(preset);
-  return it == table.end() ? std::pair<double, double>{0, 0} : it->second;
 }
 
 // ---- shared helpers ------------------------------------------------------------------------
@@ -381,7 +309,7 @@ std::string TuningTable(const PaperSpec& spec, const std::vector<const SeedResul
   if (judge != Judge::kPolarisation) {
     std::vector<std::string> paper = {"paper (Fig. " + std::string(platform == "pioneer" ? "8" : "9") + ", mean of 6)"};
     if (judge != Judge::kOwn) paper.push_back("—");
-    for (const Method& m : spec.tuned) paper.push_back(PaperReward(platform, m.extraction));
+    for (const Method& m : spec.tuned) paper.push_back(PaperTunedReward(platform, m.extraction));
     table.Add(paper);
   }
   return table.Render();
@@ -727,7 +655,7 @@ std::string CoverageSection(const PaperSpec& spec, const std::vector<std::string
         row.push_back(percent.Show(0) + " %");
         row.push_back(minutes.Show(2));
       }
-      const auto [percent, minutes] = PaperCoverage(preset);
+      const auto [percent, minutes] = PaperCoverage(preset).value_or(std::pair<double, double>{0, 0});
       paper_percent.Add(percent), paper_minutes.Add(minutes);
       row.push_back(Fixed(percent, 0) + " %");
       row.push_back(Fixed(minutes, 2));
@@ -796,8 +724,8 @@ std::string Summary(const PaperSpec& spec, const std::vector<std::string>& platf
        << verdict(Judge::kOwn) << " when each library judges its own. Common judge (mean reward, ± sd over seeds): "
        << MeasuredOrdering(spec, seeds, Judge::kReference) << "; own judges: " << MeasuredOrdering(spec, seeds, Judge::kOwn)
        << "; polarisation (no library): " << MeasuredOrdering(spec, seeds, Judge::kPolarisation) << ". Paper: iterative "
-       << PaperReward(platform, Extraction::kIterative) << ", one-shot " << PaperReward(platform, Extraction::kOneShot)
-       << ", no transfer " << PaperReward(platform, Extraction::kNone) << ".\n";
+       << PaperTunedReward(platform, Extraction::kIterative) << ", one-shot " << PaperTunedReward(platform, Extraction::kOneShot)
+       << ", no transfer " << PaperTunedReward(platform, Extraction::kNone) << ".\n";
     std::vector<std::pair<std::string, Sample>> per_row, per_behaviour;
     for (Extraction e : {Extraction::kNone, Extraction::kOneShot, Extraction::kIterative}) {
       Sample row, behaviour;
