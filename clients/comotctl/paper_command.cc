@@ -66,7 +66,7 @@ PaperSpec MakeSpec(const PaperFlags& f) {
       }
     }
   }
-  spec.covered = {Method{}, {Extraction::kOneShot, LibraryOptions{}}, {Extraction::kIterative, LibraryOptions{}}};
+  spec.covered = {Method{}, {Extraction::kOneShot, PaperDefaultOptions()}, {Extraction::kIterative, PaperDefaultOptions()}};
   if (f.quick) {
     spec.record_seconds = 10.0;
     spec.windows = 20;

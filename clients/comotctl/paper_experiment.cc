@@ -9,6 +9,7 @@
 #include "clients/comotctl/platforms.h"
 #include "engine/common/rng.h"
 #include "engine/platform/trajectory_features.h"
+#include "engine/recognition/ground_truth.h"
 #include "engine/transfer/library_growth.h"
 
 namespace comot::cli {
@@ -26,11 +27,22 @@ uint64_t StreamSeed(uint64_t seed, Stream stream, uint64_t index = 0) {
 
 std::shared_ptr<SwarmPlatform> NewPlatform(const std::string& name) { return MakePlatform(name); }
 
+// Runs as `run` does and hands each trajectory's ground-truth share of collective windows to
+// `shares`, so the library-free verdict stands beside whatever a library makes of the run.
+RunOnPlatform Judging(RunOnPlatform run, GroundTruth& truth, std::vector<double>* shares) {
+  return [run = std::move(run), &truth, shares](const SwarmParams& params, int ticks) -> Result<Trajectory> {
+    Result<Trajectory> trajectory = run(params, ticks);
+    if (trajectory.ok()) shares->push_back(truth.JudgeBehaviour(*trajectory).collective_share());
+    return trajectory;
+  };
+}
+
 RobotDataset Record(const std::shared_ptr<SwarmPlatform>& platform, const std::vector<Preset>& presets, uint64_t seed,
-                    double seconds) {
+                    double seconds, const std::function<RunOnPlatform(RunOnPlatform)>& wrap = {}) {
   const PlatformDescription& d = platform->description();
-  return Require(RecordPresets(presets, SimulationRunner(platform, seed), TicksFor(d, seconds)),
-                 "recording the " + d.name + " presets");
+  RunOnPlatform run = SimulationRunner(platform, seed);
+  if (wrap) run = wrap(std::move(run));
+  return Require(RecordPresets(presets, run, TicksFor(d, seconds)), "recording the " + d.name + " presets");
 }
 
 // Mean over ticks of |Σ v_i / |v_i|| / N: 1 when all robots head the same way, ≈ 1/√N for random
@@ -93,7 +105,12 @@ class SeedRun {
  public:
   SeedRun(const std::string& platform, uint64_t seed, const PaperSpec& spec, const PaperInputs& in,
           const TransferLibrary& judge, const StepDone& done)
-      : platform_(NewPlatform(platform)), spec_(spec), in_(in), judge_(judge), done_(done) {
+      : platform_(NewPlatform(platform)),
+        truth_(Require(GroundTruth::For(platform_->description()), "the ground truth of " + platform)),
+        spec_(spec),
+        in_(in),
+        judge_(judge),
+        done_(done) {
     result_.platform = platform;
     result_.description = platform_->description();
     result_.seed = seed;
@@ -158,9 +175,12 @@ class SeedRun {
     g.library = options;
     g.ticks_per_behaviour = TicksFor(result_.description, spec_.record_seconds);
     g.seed = StreamSeed(seed(), Stream::kGrowthTuning);
+    g.verification = GrowthVerification::kNone;  // the paper's loop (PaperDefaultOptions)
+    g.explore_every = 0;
     GrowthRecord record{options, {}, false};
     const TunerFactory comot = [this](uint64_t) { return std::make_unique<ComotTuner>(in_.policy); };
-    const RunOnPlatform run = SimulationRunner(platform_, StreamSeed(seed(), Stream::kGrowthRuns));
+    std::vector<double> shares;  // the ground truth's, per run: the tuned behaviours'
+    const RunOnPlatform run = Judging(SimulationRunner(platform_, StreamSeed(seed(), Stream::kGrowthRuns)), truth_, &shares);
     GrowthResult grown = Require(
         GrowLibrary(in_.source, std::move(initial), result_.description, run, comot, in_.kb, g,
                     [&](const GrowthIteration& it, const RobotDataset& data) {
@@ -171,7 +191,7 @@ class SeedRun {
                       record.steps.push_back({it.tuned_from, it.tuning.boid_chosen[Param::kWa],
                                               it.tuning.robot_chosen[Param::kWa], it.tuned_structured_fraction,
                                               RobotStructuredFraction(added.raw_rows, in_.kb, &judge_),
-                                              Polarisation(added.raw_rows, robots_)});
+                                              Polarisation(added.raw_rows, robots_), shares.back()});
                       return Status::Ok();
                     }),
         "iterative library (" + OptionsLabel(options) + ")");
@@ -185,8 +205,9 @@ class SeedRun {
   // Table 3 on recordings the libraries never saw. Configuration transfer does not touch the
   // feature mapping, so one-shot libraries differing only in it recognise identically: one row.
   void Recognise() {
-    const RobotDataset fresh = Record(platform_, PlatformPresets(result_.description), StreamSeed(seed(), Stream::kFresh),
-                                      spec_.record_seconds);
+    const RobotDataset fresh =
+        Record(platform_, PlatformPresets(result_.description), StreamSeed(seed(), Stream::kFresh), spec_.record_seconds,
+               [&](RunOnPlatform run) { return Judging(std::move(run), truth_, &result_.fresh_ground_truth); });
     std::vector<Method> methods = {Method{}};
     for (const LibraryOptions& o : spec_.variants) {
       if (o.configuration == ConfigurationTransfer::kAlgorithm1) methods.push_back({Extraction::kOneShot, o});
@@ -229,6 +250,9 @@ class SeedRun {
     j.run.own_reward = CumulativeReward(j.rows, robots_, in_.kb, own);
     j.run.judge_reward = CumulativeReward(j.rows, robots_, in_.kb, &judge_);
     j.run.polarisation = Polarisation(j.rows, robots_);
+    const BehaviourVerdict verdict = truth_.JudgeBehaviour(FirstFrames(run, episode_ticks_));
+    j.run.ground_truth_share = verdict.collective_share();
+    j.run.collective = verdict.collective;
     if (covered) {
       j.run.has_coverage = true;
       j.run.coverage = MeasureCoverage(FirstFrames(run, coverage_ticks_), result_.description);
@@ -258,6 +282,7 @@ class SeedRun {
   }
 
   std::shared_ptr<SwarmPlatform> platform_;
+  GroundTruth truth_;
   const PaperSpec& spec_;
   const PaperInputs& in_;
   const TransferLibrary& judge_;
@@ -272,6 +297,12 @@ class SeedRun {
 std::string OptionsLabel(const LibraryOptions& o) {
   return std::string(ModeName(o.transfer.mode)) + " " + std::string(SelectionName(o.transfer.selection)) + " " +
          std::string(ViewName(o.view)) + " " + std::string(ConfigurationTransferName(o.configuration));
+}
+
+LibraryOptions PaperDefaultOptions() {
+  LibraryOptions o;
+  o.configuration = ConfigurationTransfer::kAlgorithm1;
+  return o;
 }
 
 std::string Method::Label() const {
@@ -291,7 +322,7 @@ TransferLibrary BuildReferenceJudge(const std::string& platform, const PaperSpec
   const std::shared_ptr<SwarmPlatform> p = NewPlatform(platform);
   const RobotDataset data = Record(p, PlatformPresets(p->description()), StreamSeed(spec.judge_seed, Stream::kJudge),
                                    spec.record_seconds);
-  return Require(BuildLibrary(in.source, data, p->description(), LibraryOptions{}), "reference judge");
+  return Require(BuildLibrary(in.source, data, p->description(), PaperDefaultOptions()), "reference judge");
 }
 
 SeedResult RunPaperSeed(const std::string& platform, uint64_t seed, const PaperSpec& spec, const PaperInputs& in,

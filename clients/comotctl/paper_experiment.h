@@ -34,6 +34,11 @@ struct Method {
   bool operator==(const Method& other) const { return Label() == other.Label(); }
 };
 std::string OptionsLabel(const LibraryOptions& options);
+// The paper's path with this project's robust mode: robust, same_name, recognition view, Algorithm 1
+// for the configurations. The experiments' "default method", the reference judge's options and the
+// iterative loop's (the paper's, unverified) stay the paper's although the server's defaults moved
+// to grounded transfer and verified growth; docs/outcomes.md measures those.
+LibraryOptions PaperDefaultOptions();
 
 struct PaperSpec {
   std::vector<uint64_t> seeds;
@@ -58,6 +63,10 @@ struct BehaviourRun {
   double own_reward = 0.0;    // judged through the library it was tuned with (or without one)
   double judge_reward = 0.0;  // judged through the common reference library
   double polarisation = 0.0;  // |mean heading vector| over the episode; needs no library
+  // The ground truth's verdict on the episode (engine/recognition/ground_truth.h): its share of
+  // collective windows after the transient, and whether that makes the behaviour collective.
+  double ground_truth_share = 0.0;
+  bool collective = false;
   int steps = 0;              // CoMoT steps of the tuning
   double tune_seconds = 0.0;
   bool has_coverage = false;
@@ -83,6 +92,7 @@ struct GrowthStep {
   double own_fraction = 0.0;    // structured share of its run through the library it was tuned with
   double judge_fraction = 0.0;  // the same through the reference judge
   double polarisation = 0.0;
+  double ground_truth_share = 0.0;  // of the run's windows after the transient
 };
 
 struct GrowthRecord {
@@ -104,6 +114,7 @@ struct SeedResult {
   uint64_t seed = 0;
   std::vector<RecognitionResult> recognition;
   std::vector<double> fresh_polarisation;  // per preset of the recognition recordings; needs no library
+  std::vector<double> fresh_ground_truth;  // the same recordings' share of collective windows
   std::vector<PresetTuning> tuning;
   std::vector<GrowthRecord> growth;  // one per PaperSpec::variants
   std::vector<DistributionPanel> distributions;  // [0] is the boid source

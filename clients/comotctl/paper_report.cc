@@ -53,7 +53,7 @@ std::string TunedLabel(const Method& m) {
   return label;
 }
 
-Method DefaultMethod(Extraction e) { return Method{e, LibraryOptions{}}; }
+Method DefaultMethod(Extraction e) { return Method{e, PaperDefaultOptions()}; }
 
 int IndexOf(const std::vector<Method>& methods, const Method& m) {
   const auto it = std::find(methods.begin(), methods.end(), m);
@@ -210,7 +210,7 @@ std::string RecognitionSection(const std::vector<std::string>& platforms, const 
     for (size_t m = 0; m < seeds.front()->recognition.size(); ++m) {
       const Method& method = seeds.front()->recognition[m].method;
       const LibraryOptions& o = method.options;
-      const LibraryOptions d;
+      const LibraryOptions d = PaperDefaultOptions();
       if (method.extraction == Extraction::kNone ||
           (o.transfer.selection == d.transfer.selection && o.view == d.view && o.configuration == d.configuration)) {
         shown.push_back(m);
@@ -220,6 +220,7 @@ std::string RecognitionSection(const std::vector<std::string>& platforms, const 
       }
     }
     header.push_back("polarisation (no library)");
+    header.push_back("collective windows (ground truth)");
     MdTable per_preset(header);
     for (size_t b = 0; b < presets.size(); ++b) {
       std::vector<std::string> row = {presets[b].name, presets[b].intent == "collective" ? "1" : "0"};
@@ -231,12 +232,16 @@ std::string RecognitionSection(const std::vector<std::string>& platforms, const 
       Sample polarisation;
       for (const SeedResult* r : seeds) polarisation.Add(r->fresh_polarisation[b]);
       row.push_back(polarisation.Show(2));
+      Sample truth;
+      for (const SeedResult* r : seeds) truth.Add(r->fresh_ground_truth[b]);
+      row.push_back(truth.Show(0, 100) + " %");
       per_preset.Add(row);
     }
     md << "Share of each fresh preset's rows the knowledge base calls structured (same_name, recognition view, "
-          "algorithm1; mean ± sd over seeds), and the recording's polarisation, which needs no library (1 = all "
+          "algorithm1; mean ± sd over seeds), the recording's polarisation, which needs no library (1 = all "
           "robots head the same way, " << (platform == "pioneer" ? "0.32" : "0.52")
-       << " for independent uniform headings): how distinct the labels are in our simulation.\n\n"
+       << " for independent uniform headings), and the share of its windows the ground truth calls collective "
+          "(after its 10 s transient): how distinct the labels are in our simulation.\n\n"
        << per_preset.Render();
   }
   return md.str();
@@ -244,14 +249,24 @@ std::string RecognitionSection(const std::vector<std::string>& platforms, const 
 
 // ---- 3. tuning -----------------------------------------------------------------------------
 
-// Which judge a reward table uses.
-enum class Judge { kOwn, kReference, kPolarisation };
+// Which judge a reward table uses: a library (the method's own, or the common reference), or a
+// measure that needs none — polarisation, and the ground truth's share of collective windows.
+enum class Judge { kOwn, kReference, kPolarisation, kGroundTruth };
+
+bool NeedsNoLibrary(Judge judge) { return judge == Judge::kPolarisation || judge == Judge::kGroundTruth; }
+int Decimals(Judge judge) { return NeedsNoLibrary(judge) ? 2 : 0; }
 
 // A tuned method's run, or the untuned preset's (method −1).
 const BehaviourRun& RunOf(const PresetTuning& pt, int method) { return method < 0 ? pt.untuned : pt.tuned[method]; }
 
 double Value(const BehaviourRun& b, Judge judge) {
-  return judge == Judge::kOwn ? b.own_reward : judge == Judge::kReference ? b.judge_reward : b.polarisation;
+  switch (judge) {
+    case Judge::kOwn: return b.own_reward;
+    case Judge::kReference: return b.judge_reward;
+    case Judge::kPolarisation: return b.polarisation;
+    case Judge::kGroundTruth: break;
+  }
+  return b.ground_truth_share;
 }
 
 struct TuningCells {
@@ -286,7 +301,7 @@ TuningCells CollectTuning(const PaperSpec& spec, const std::vector<const SeedRes
 std::string TuningTable(const PaperSpec& spec, const std::vector<const SeedResult*>& seeds, Judge judge,
                         const std::string& platform) {
   const TuningCells t = CollectTuning(spec, seeds, judge);
-  const int decimals = judge == Judge::kPolarisation ? 2 : 0;
+  const int decimals = Decimals(judge);
   std::vector<std::string> header = {"preset"};
   header.insert(header.end(), t.columns.begin(), t.columns.end());
   MdTable table(header);
@@ -306,7 +321,7 @@ std::string TuningTable(const PaperSpec& spec, const std::vector<const SeedResul
     }
     table.Add(untuned);
   }
-  if (judge != Judge::kPolarisation) {
+  if (!NeedsNoLibrary(judge)) {
     std::vector<std::string> paper = {"paper (Fig. " + std::string(platform == "pioneer" ? "8" : "9") + ", mean of 6)"};
     if (judge != Judge::kOwn) paper.push_back("—");
     for (const Method& m : spec.tuned) paper.push_back(PaperTunedReward(platform, m.extraction));
@@ -383,19 +398,19 @@ std::string GrowthTables(const PaperSpec& spec, const std::vector<const SeedResu
     if (g == seeds.front()->growth.size()) continue;
     MdTable table({"iteration", "tuned from", "boid Wa chosen by CoMoT", "robot Wa after B2R",
                    "structured share, own library (before adding)", "structured share, reference judge",
-                   "polarisation"});
+                   "polarisation", "collective windows (ground truth)"});
     int balanced = 0;
     for (const SeedResult* r : seeds) balanced += r->growth[g].balanced;
     for (size_t i = 0; i < seeds.front()->growth[g].steps.size(); ++i) {
-      Sample boid_wa, robot_wa, own, judge, pol;
+      Sample boid_wa, robot_wa, own, judge, pol, truth;
       for (const SeedResult* r : seeds) {
         if (i >= r->growth[g].steps.size()) continue;
         const GrowthStep& s = r->growth[g].steps[i];
         boid_wa.Add(s.boid_wa), robot_wa.Add(s.robot_wa), own.Add(s.own_fraction), judge.Add(s.judge_fraction),
-            pol.Add(s.polarisation);
+            pol.Add(s.polarisation), truth.Add(s.ground_truth_share);
       }
       table.Add({std::to_string(i + 1), seeds.front()->growth[g].steps[i].tuned_from, boid_wa.Show(3), robot_wa.Show(4),
-                 own.Show(2), judge.Show(2), pol.Show(2)});
+                 own.Show(2), judge.Show(2), pol.Show(2), truth.Show(0, 100) + " %"});
     }
     md << "Growth of the " << TunedLabel(m) << " library (balanced on " << balanced << " of " << seeds.size()
        << " seeds; mean ± sd over seeds):\n\n" << table.Render();
@@ -423,7 +438,7 @@ std::string MeasuredOrdering(const PaperSpec& spec, const std::vector<const Seed
     if (m >= 0) items.push_back({ExtractionName(e), SeedMeans(seeds, m, judge)});
   }
   if (judge != Judge::kOwn) items.push_back({"untuned", SeedMeans(seeds, -1, judge)});
-  return Ordering(items, judge == Judge::kPolarisation ? 2 : 0);
+  return Ordering(items, Decimals(judge));
 }
 
 // Whether iterative ≥ one-shot ≥ no transfer holds for the default methods' mean rewards.
@@ -462,14 +477,14 @@ std::string Investigation(const PaperSpec& spec, const std::vector<const SeedRes
   const int iterative = IndexOf(spec.tuned, DefaultMethod(Extraction::kIterative));
   if (one_shot < 0 || iterative < 0) return "";
   const PlatformDescription& d = seeds.front()->description;
-  Sample random_wa, collective_wa, boid_wa, robot_wa, own, judge, polarisation;
+  Sample random_wa, collective_wa, boid_wa, robot_wa, own, judge, polarisation, truth;
   for (const Preset& p : PlatformPresets(d)) (p.intent == "collective" ? collective_wa : random_wa).Add(p.params[Param::kWa]);
   for (const SeedResult* r : seeds) {
     for (const GrowthRecord& g : r->growth) {
-      if (OptionsLabel(g.options) != OptionsLabel(LibraryOptions{})) continue;
+      if (OptionsLabel(g.options) != OptionsLabel(PaperDefaultOptions())) continue;
       for (const GrowthStep& step : g.steps) {
         boid_wa.Add(step.boid_wa), robot_wa.Add(step.robot_wa), own.Add(step.own_fraction);
-        judge.Add(step.judge_fraction), polarisation.Add(step.polarisation);
+        judge.Add(step.judge_fraction), polarisation.Add(step.polarisation), truth.Add(step.ground_truth_share);
       }
     }
   }
@@ -482,7 +497,8 @@ std::string Investigation(const PaperSpec& spec, const std::vector<const SeedRes
      << Range(robot_wa, 4) << ". Labelled collective, they had on average " << Fixed(own.Mean(), 2)
      << " of their rows structured through the library they were tuned with (" << Fixed(judge.Mean(), 2)
      << " through the reference judge) and polarisation " << Fixed(polarisation.Mean(), 2) << " (independent headings: "
-     << (d.agent_count >= 8 ? "0.32" : "0.52") << "). ";
+     << (d.agent_count >= 8 ? "0.32" : "0.52") << "); the ground truth called " << Fixed(100 * truth.Mean(), 0)
+     << " % of their windows collective. ";
   std::string fixed;  // parameters every random preset shares: B2R of a constant returns the constant
   for (int p = 0; p < kParamCount; ++p) {
     Sample values;
@@ -530,7 +546,8 @@ std::string Investigation(const PaperSpec& spec, const std::vector<const SeedRes
        << Fixed(TunedParam(seeds, none, Param::kRc).Mean(), 2) << ", Ra " << Fixed(TunedParam(seeds, none, Param::kRa).Mean(), 2)
        << " " << d.UnitOf(Param::kRa) << ", Vmax " << Fixed(TunedParam(seeds, none, Param::kVmax).Mean(), 2) << " "
        << d.UnitOf(Param::kVmax) << "); common judge " << reward(none) << ", polarisation "
-       << SeedMeans(seeds, none, Judge::kPolarisation).Show(2) << ".";
+       << SeedMeans(seeds, none, Judge::kPolarisation).Show(2) << ", collective windows by the ground truth "
+       << SeedMeans(seeds, none, Judge::kGroundTruth).Show(2) << ".";
   }
   return md.str() + "\n\n";
 }
@@ -567,6 +584,7 @@ std::string TuningSection(const PaperSpec& spec, const std::vector<std::string>&
           "neighbours differ by less than their spread) — own judge: "
        << MeasuredOrdering(spec, seeds, Judge::kOwn) << "; common judge: " << MeasuredOrdering(spec, seeds, Judge::kReference)
        << "; polarisation: " << MeasuredOrdering(spec, seeds, Judge::kPolarisation)
+       << "; **ground truth** (share of collective windows): " << MeasuredOrdering(spec, seeds, Judge::kGroundTruth)
        << ". Paper: iterative ≥ one-shot ≥ no transfer.\n\n"
        << "A. Reward of the tuned behaviour, judged by the library it was tuned with (not comparable across "
           "columns):\n\n" << TuningTable(spec, seeds, Judge::kOwn, platform) << Link(figures_link, own_file, "own judge")
@@ -574,6 +592,9 @@ std::string TuningSection(const PaperSpec& spec, const std::vector<std::string>&
        << TuningTable(spec, seeds, Judge::kReference, platform) << Link(figures_link, judge_file, "common judge")
        << "C. Polarisation of the episode (no library involved; the paper has no such measure):\n\n"
        << TuningTable(spec, seeds, Judge::kPolarisation, platform)
+       << "D. Share of the episode's windows the ground truth calls collective (no library; a behaviour is "
+          "collective at 0.50 or more):\n\n"
+       << TuningTable(spec, seeds, Judge::kGroundTruth, platform)
        << "CoMoT steps and wall time per tuning (boid-space simulation included):\n\n" << StepsTable(spec, seeds)
        << "Where the tuned configurations landed (robot units; the random presets' Wa lie in "
        << RandomPresetWaRange(seeds.front()->description, "random") << ", the collective presets' in "
@@ -723,7 +744,9 @@ std::string Summary(const PaperSpec& spec, const std::vector<std::string>& platf
        << verdict(Judge::kReference) << " for the tuned behaviours judged by the common reference library, and "
        << verdict(Judge::kOwn) << " when each library judges its own. Common judge (mean reward, ± sd over seeds): "
        << MeasuredOrdering(spec, seeds, Judge::kReference) << "; own judges: " << MeasuredOrdering(spec, seeds, Judge::kOwn)
-       << "; polarisation (no library): " << MeasuredOrdering(spec, seeds, Judge::kPolarisation) << ". Paper: iterative "
+       << "; polarisation (no library): " << MeasuredOrdering(spec, seeds, Judge::kPolarisation)
+       << "; ground truth (share of collective windows, no library): " << MeasuredOrdering(spec, seeds, Judge::kGroundTruth)
+       << " — the ordering " << verdict(Judge::kGroundTruth) << " by it. Paper: iterative "
        << PaperTunedReward(platform, Extraction::kIterative) << ", one-shot " << PaperTunedReward(platform, Extraction::kOneShot)
        << ", no transfer " << PaperTunedReward(platform, Extraction::kNone) << ".\n";
     std::vector<std::pair<std::string, Sample>> per_row, per_behaviour;
@@ -799,6 +822,10 @@ PaperReport RenderPaperReport(const PaperSpec& spec, const std::vector<SeedResul
   md << "# The paper's experiments, reproduced\n\n"
      << "Abpeikar, Kasmarik & Garratt (2023), §4: Fig. 6–9, Tables 3–4 and Fig. 12 on our Pioneer 3-DX and "
         "Sphero BOLT simulations. Regenerate with `make paper` (`" << provenance.command << "`).\n\n"
+     << "**Judged by libraries.** Rewards and recognition here are the paper's measures: a knowledge base "
+        "reading robot features through a transfer library — a library judging its own work. Whether tuned "
+        "robots actually swarm is measured without any library, by the ground truth, in "
+        "[outcomes.md](outcomes.md) (`make outcomes`); read these numbers beside those.\n\n"
      << "**Labels.** Our knowledge base was trained on labels from the built-in rater (local: an agent flocks "
         "with ≥ 3 neighbours within 50 units heading within cos ≥ 0.9 of their mean), not on the paper's "
         "six-month human survey, and CoMoT was trained on that knowledge base's reward. The paper's numbers "
