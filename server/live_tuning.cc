@@ -6,7 +6,6 @@
 #include "engine/tuning/comot_policy.h"
 #include "server/core/library_tuner.h"
 #include "server/core/telemetry_window.h"
-#include "storage/status_context.h"
 
 namespace comot::server {
 namespace {

@@ -8,7 +8,6 @@ add_library(comot_storage STATIC
   schema.cc
   sqlite_error.cc
   statement.cc
-  status_context.cc
   store.cc
   store_artefacts.cc
   store_jobs.cc

@@ -1,7 +1,6 @@
 // Platforms, their behaviours, and first-start seeding.
 #include <string>
 
-#include "storage/status_context.h"
 #include "storage/store.h"
 #include "storage/transaction.h"
 #include "storage/validation.h"

@@ -3,7 +3,6 @@
 #include <string>
 
 #include "storage/frames_codec.h"
-#include "storage/status_context.h"
 #include "storage/store.h"
 #include "storage/transaction.h"
 #include "storage/validation.h"

@@ -5,13 +5,10 @@ add_executable(comotctl
   knowledge_base_command.cc
   outcomes_command.cc
   paper_command.cc
-  paper_experiment.cc
-  paper_report.cc
   platform_command.cc
   platforms.cc
   policy_command.cc
   simulate_command.cc
-  svg_chart.cc
   transfer_command.cc
 )
 target_link_libraries(comotctl PRIVATE comot_engine comot_experiments comot_sphero comot_bundled_data CLI11::CLI11)

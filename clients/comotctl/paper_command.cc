@@ -11,12 +11,21 @@
 
 #include "clients/comotctl/cli_support.h"
 #include "clients/comotctl/commands.h"
-#include "clients/comotctl/paper_experiment.h"
-#include "clients/comotctl/paper_report.h"
 #include "clients/comotctl/platforms.h"
+#include "experiments/paper/paper_experiment.h"
+#include "experiments/paper/paper_report.h"
 
 namespace comot::cli {
 namespace {
+
+using experiments::Extraction;
+using experiments::Method;
+using experiments::PaperDefaultOptions;
+using experiments::PaperInputs;
+using experiments::PaperProvenance;
+using experiments::PaperReport;
+using experiments::PaperSpec;
+using experiments::SeedResult;
 
 struct PaperFlags {
   std::string out = "docs/results.md";
@@ -129,18 +138,19 @@ void RunPaper(const PaperFlags& f) {
   const PaperSpec spec = MakeSpec(f);
   PaperProvenance provenance = Describe(f, kb, policy, source);
   provenance.threads = f.threads > 0 ? f.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  const PaperInputs in{kb, policy, source};
+  const PaperInputs in{kb, policy, source, BundledPresets(), [](const std::string& name) { return MakePlatform(name); }};
   const std::vector<std::string>& platforms = provenance.platforms;
   if (platforms.size() < 2) std::cerr << "comotctl paper: this build has no Pioneer simulation; Sphero only\n";
 
   int64_t steps = 0;
   for (const std::string& name : platforms) {
-    steps += 1 + static_cast<int64_t>(spec.seeds.size()) * StepsPerSeed(spec, MakePlatform(name)->description());
+    steps += 1 + static_cast<int64_t>(spec.seeds.size()) *
+                     experiments::StepsPerSeed(spec, MakePlatform(name)->description(), BundledPresets());
   }
   SharedProgress progress(steps);
   std::vector<TransferLibrary> judges(platforms.size());
   RunParallel(platforms.size(), provenance.threads, [&](size_t p) {
-    judges[p] = BuildReferenceJudge(platforms[p], spec, in);
+    judges[p] = Require(experiments::BuildReferenceJudge(platforms[p], spec, in), platforms[p] + " reference judge");
     progress.Done(platforms[p] + ": reference judge");
   });
   // Pioneer seeds first: they take longest, so the workers finish together.
@@ -149,13 +159,14 @@ void RunPaper(const PaperFlags& f) {
     const size_t p = task / spec.seeds.size();
     const uint64_t seed = spec.seeds[task % spec.seeds.size()];
     const std::string where = platforms[p] + " seed " + std::to_string(seed) + ": ";
-    results[task] = RunPaperSeed(platforms[p], seed, spec, in, judges[p],
-                                 [&](const std::string& what) { progress.Done(where + what); });
+    results[task] = Require(experiments::RunPaperSeed(platforms[p], seed, spec, in, judges[p],
+                                                      [&](const std::string& what) { progress.Done(where + what); }),
+                            where + "paper experiment");
   });
   progress.Finish();
   provenance.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
   provenance.cpu_seconds = static_cast<double>(std::clock()) / CLOCKS_PER_SEC;
-  const PaperReport report = RenderPaperReport(spec, results, provenance, "figures");
+  const PaperReport report = experiments::RenderPaperReport(spec, results, provenance, "figures");
   WriteReport(f, report);
   std::cout << "paper experiments: " << platforms.size() << " platform(s) x " << spec.seeds.size() << " seed(s) in "
             << FormatSeconds(provenance.wall_seconds) << " -> " << f.out << " (+" << report.figures.size()

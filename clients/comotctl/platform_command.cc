@@ -5,13 +5,17 @@
 
 #include "clients/comotctl/cli_support.h"
 #include "clients/comotctl/commands.h"
-#include "clients/comotctl/svg_chart.h"
+#include "experiments/svg_chart.h"
 #include "clients/comotctl/platforms.h"
+#include "experiments/simulation.h"
 #include "engine/coverage/coverage.h"
 #include "engine/platform/trajectory_features.h"
 #include "engine/transfer/robot_recognition.h"
 
 namespace comot::cli {
+
+using experiments::Path;
+using experiments::TrajectoryChart;
 namespace {
 
 constexpr const char* kColours[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
@@ -30,7 +34,7 @@ void Run(const RunOptions& o, bool json) {
   const SwarmParams params = ResolveParams(d.name, o.preset, o.params);
   Require(Validate(d, params), "configuration");
   const KnowledgeBase kb = LoadKnowledgeBase(o.kb);
-  const int ticks = TicksFor(d, o.seconds);
+  const int ticks = experiments::TicksFor(d, o.seconds);
   platform->Reset(o.seed);
   const Trajectory trajectory = platform->Run(params, ticks);
 

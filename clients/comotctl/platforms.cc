@@ -1,10 +1,7 @@
 #include "clients/comotctl/platforms.h"
 
-#include <cmath>
-
 #include "clients/comotctl/cli_support.h"
 #include "engine/boids/boid_swarm_platform.h"
-#include "engine/common/rng.h"
 #include "robot_gateways/sphero/sphero_swarm.h"
 #ifdef COMOT_WITH_PIONEER
 #include "robot_gateways/pioneer_sim/pioneer_swarm.h"
@@ -35,20 +32,6 @@ std::unique_ptr<SwarmPlatform> MakePlatform(const std::string& name) {
 
 std::vector<Preset> PlatformPresets(const PlatformDescription& platform, const std::string& intent) {
   return PresetsOf(BundledPresets(), platform.name, intent);
-}
-
-int TicksFor(const PlatformDescription& platform, double seconds) {
-  const double tick = platform.tick_seconds > 0 ? platform.tick_seconds : 1.0;
-  return std::max(1, static_cast<int>(std::lround(seconds / tick)));
-}
-
-RunOnPlatform SimulationRunner(std::shared_ptr<SwarmPlatform> platform, uint64_t seed) {
-  auto runs = std::make_shared<uint64_t>(0);
-  return [platform = std::move(platform), runs, seed](const SwarmParams& params, int ticks) -> Result<Trajectory> {
-    COMOT_RETURN_IF_ERROR(Validate(platform->description(), params));
-    platform->Reset(Rng::Derive(seed, (*runs)++).Next());
-    return platform->Run(params, ticks);
-  };
 }
 
 }  // namespace comot::cli

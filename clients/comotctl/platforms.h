@@ -20,11 +20,4 @@ std::unique_ptr<SwarmPlatform> MakePlatform(const std::string& name);
 // parser sorts keys).
 std::vector<Preset> PlatformPresets(const PlatformDescription& platform, const std::string& intent = "");
 
-// Control ticks in `seconds` of platform time (a boid tick is one step).
-int TicksFor(const PlatformDescription& platform, double seconds);
-
-// Runs configurations on `platform`, each from a fresh placement seeded by `seed` and the run's
-// number, so a command's runs are reproducible and independent.
-RunOnPlatform SimulationRunner(std::shared_ptr<SwarmPlatform> platform, uint64_t seed);
-
 }  // namespace comot::cli

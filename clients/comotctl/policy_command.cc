@@ -10,13 +10,18 @@
 
 #include "clients/comotctl/cli_support.h"
 #include "clients/comotctl/commands.h"
-#include "clients/comotctl/svg_chart.h"
+#include "experiments/svg_chart.h"
 #include "engine/recognition/window_scoring.h"
 #include "engine/rl/ppo_checkpoint.h"
 #include "engine/tuning/tuner_evaluation.h"
 #include "engine/tuning/tuning_environment.h"
 
 namespace comot::cli {
+
+using experiments::Bar;
+using experiments::BarChart;
+using experiments::LineChart;
+using experiments::Series;
 namespace {
 
 constexpr int kMovingAverage = 100;

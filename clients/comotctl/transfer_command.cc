@@ -5,6 +5,7 @@
 #include "clients/comotctl/cli_support.h"
 #include "clients/comotctl/commands.h"
 #include "clients/comotctl/platforms.h"
+#include "experiments/simulation.h"
 #include "engine/coverage/coverage.h"
 #include "engine/transfer/library_growth.h"
 #include "engine/transfer/robot_recognition.h"
@@ -75,7 +76,7 @@ void Build(const std::string& platform_name, const LibraryFlags& f, const std::s
   std::shared_ptr<SwarmPlatform> platform = MakePlatform(platform_name);
   const PlatformDescription d = platform->description();
   const SourceStatistics source = LoadSourceStatistics(f.source);
-  const RobotDataset data = Require(RecordPresets(PlatformPresets(d), SimulationRunner(platform, f.seed), TicksFor(d, f.seconds)),
+  const RobotDataset data = Require(RecordPresets(PlatformPresets(d), experiments::FreshPlacements(platform, f.seed), experiments::TicksFor(d, f.seconds)),
                                     "recording the presets");
   const TransferLibrary lib = Require(BuildLibrary(source, data, d, ToOptions(f)), "library");
   WriteFile(out, lib.ToJson());
@@ -93,12 +94,12 @@ void Grow(const std::string& platform_name, const LibraryFlags& f, int max_itera
   const SourceStatistics source = LoadSourceStatistics(f.source);
   const KnowledgeBase kb = LoadKnowledgeBase("");
   const ComotPolicy policy = LoadPolicy(policy_path, kb);
-  const RunOnPlatform run = SimulationRunner(platform, f.seed);
+  const RunOnPlatform run = experiments::FreshPlacements(platform, f.seed);
   const RobotDataset initial =
-      Require(RecordPresets(PlatformPresets(d, "random"), run, TicksFor(d, f.seconds)), "recording the random presets");
+      Require(RecordPresets(PlatformPresets(d, "random"), run, experiments::TicksFor(d, f.seconds)), "recording the random presets");
   GrowthSpec spec;
   spec.library = ToOptions(f);
-  spec.ticks_per_behaviour = TicksFor(d, f.seconds);
+  spec.ticks_per_behaviour = experiments::TicksFor(d, f.seconds);
   spec.max_iterations = max_iterations;
   spec.seed = f.seed;
   nlohmann::json history = nlohmann::json::array();
@@ -141,7 +142,7 @@ void Recognise(const std::string& platform_name, const std::string& library_path
       library_path.empty() ? std::nullopt : std::optional<TransferLibrary>(LoadLibrary(library_path));
   Require(CheckCompatible(kb, lib ? &*lib : nullptr), "library");
   const RobotDataset data = Require(
-      RecordPresets(PlatformPresets(d), SimulationRunner(platform, f.seed + 1000), TicksFor(d, f.seconds)), "recording");
+      RecordPresets(PlatformPresets(d), experiments::FreshPlacements(platform, f.seed + 1000), experiments::TicksFor(d, f.seconds)), "recording");
   const RecognitionScores s = EvaluateRecognition(data, kb, lib ? &*lib : nullptr);
   if (json) {
     std::cout << nlohmann::json{{"row_accuracy", s.row_accuracy}, {"row_precision", s.row_precision},
@@ -179,7 +180,7 @@ void Tune(const std::string& platform_name, const TuneFlags& t, const LibraryFla
   Require(Validate(d, start), "configuration");
   ComotTuner tuner(policy);
   const RobotTuning tuned = TuneRobot(library, d, start, tuner, kb, {}, f.seed);
-  const RunOnPlatform run = SimulationRunner(platform, f.seed);
+  const RunOnPlatform run = experiments::FreshPlacements(platform, f.seed);
   const RobotEpisode before = Require(RunRobotEpisode(run, start, t.windows, 10, kb, library), "untuned run");
   const RobotEpisode after = Require(RunRobotEpisode(run, tuned.robot_chosen, t.windows, 10, kb, library), "tuned run");
   const CoverageCurve cov_before = MeasureCoverage(before.trajectory, d), cov_after = MeasureCoverage(after.trajectory, d);

@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <variant>
 
@@ -34,10 +35,18 @@ class Status {
   const std::string& message() const { return message_; }
 
  private:
+  friend Status WithContext(std::string_view context, const Status& status);
   Status(Code code, std::string message) : code_(code), message_(std::move(message)) {}
   Code code_ = Code::kOk;
   std::string message_;
 };
+
+// Prefixes a Status's message with where it happened ("window 3 (gateway g1, sequence 7): …") while
+// keeping its code, so a batch or seeding error still maps to the right gRPC / HTTP status.
+inline Status WithContext(std::string_view context, const Status& status) {
+  if (status.ok()) return status;
+  return Status(status.code(), std::string(context) + status.message());
+}
 
 // Holds either a value or a non-OK Status.
 template <typename T>
@@ -62,6 +71,13 @@ class Result {
   std::optional<T> value_;
   Status status_;
 };
+
+// The same for a Result: its value when OK.
+template <typename T>
+Result<T> WithContext(std::string_view context, Result<T> result) {
+  if (result.ok()) return result;
+  return WithContext(context, result.status());
+}
 
 }  // namespace comot
 

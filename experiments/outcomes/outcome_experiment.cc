@@ -9,6 +9,7 @@
 #include "engine/recognition/ground_truth.h"
 #include "engine/transfer/live_robot_tuning.h"
 #include "engine/transfer/robot_tuning.h"
+#include "experiments/simulation.h"
 
 namespace comot::experiments {
 namespace {
@@ -21,19 +22,6 @@ enum class Stream : uint64_t { kLibraryRecordings = 1, kGrowth, kStarts, kTuning
 
 uint64_t StreamSeed(uint64_t seed, Stream stream, uint64_t index = 0) {
   return Rng::Derive(Rng::Derive(seed, static_cast<uint64_t>(stream)).Next(), index).Next();
-}
-
-int Ticks(const PlatformDescription& d, double seconds) {
-  return std::max(1, static_cast<int>(std::lround(seconds / d.tick_seconds)));
-}
-
-// Each run from a fresh placement: the stream's n-th run is placed by its n-th seed.
-RunOnPlatform Runner(SwarmPlatform& platform, uint64_t stream_seed) {
-  auto runs = std::make_shared<uint64_t>(0);
-  return [&platform, stream_seed, runs](const SwarmParams& params, int ticks) -> Result<Trajectory> {
-    platform.Reset(Rng::Derive(stream_seed, (*runs)++).Next());
-    return platform.Run(params, ticks);
-  };
 }
 
 // A run kept for judging the libraries: its feature rows and the ground truth's verdict on each of
@@ -94,14 +82,15 @@ double BalancedAccuracy(const std::vector<FreshRun>& runs, const KnowledgeBase& 
 }
 
 Result<std::optional<TransferLibrary>> MethodLibrary(const OutcomeMethod& method, const OutcomeSpec& spec,
-                                                     const OutcomeInputs& in, SwarmPlatform& platform, uint64_t seed,
+                                                     const OutcomeInputs& in, const std::shared_ptr<SwarmPlatform>& platform,
+                                                     uint64_t seed,
                                                      std::optional<GrowthSummary>* growth) {
   if (method.extraction == Extraction::kNone) return std::optional<TransferLibrary>();
-  const PlatformDescription& robot = platform.description();
+  const PlatformDescription& robot = platform->description();
   LibraryOptions options;
   options.configuration = method.configuration;
-  const int record_ticks = Ticks(robot, spec.record_seconds);
-  const RunOnPlatform recordings = Runner(platform, StreamSeed(seed, Stream::kLibraryRecordings));
+  const int record_ticks = TicksFor(robot, spec.record_seconds);
+  const RunOnPlatform recordings = FreshPlacements(platform, StreamSeed(seed, Stream::kLibraryRecordings));
   if (method.extraction == Extraction::kOneShot) {
     Result<RobotDataset> data = RecordPresets(in.presets, recordings, record_ticks);
     if (!data.ok()) return data.status();
@@ -118,14 +107,14 @@ Result<std::optional<TransferLibrary>> MethodLibrary(const OutcomeMethod& method
   GrowthSpec grow;
   grow.library = options;
   grow.tuning.budget = spec.tune_budget;
-  grow.ticks_per_behaviour = Ticks(robot, spec.growth_run_seconds);
+  grow.ticks_per_behaviour = TicksFor(robot, spec.growth_run_seconds);
   grow.max_iterations = spec.max_growth_iterations;
   grow.seed = StreamSeed(seed, Stream::kGrowth);
   grow.verification = method.verification;
   if (method.verification == GrowthVerification::kNone) grow.explore_every = 0;  // the paper's loop
   const TunerFactory comot = [&](uint64_t) { return std::make_unique<ComotTuner>(in.policy); };
   Result<GrowthResult> grown =
-      GrowLibrary(in.source, std::move(*initial), robot, Runner(platform, StreamSeed(seed, Stream::kGrowth, 1)), comot,
+      GrowLibrary(in.source, std::move(*initial), robot, FreshPlacements(platform, StreamSeed(seed, Stream::kGrowth, 1)), comot,
                   in.kb, grow, [](const GrowthIteration&, const RobotDataset&) { return Status::Ok(); });
   if (!grown.ok()) return grown.status();
   *growth = GrowthSummary{grown->iterations, grown->rejected, grown->balanced, grown->stop};
@@ -139,7 +128,7 @@ Result<LiveRun> TuneLive(SwarmPlatform& platform, const SwarmParams& start, cons
                          const OutcomeSpec& spec, const OutcomeInputs& in, GroundTruth& judge, uint64_t placement) {
   const PlatformDescription& robot = platform.description();
   platform.Reset(placement);
-  platform.Run(start, Ticks(robot, judge.criteria().transient_seconds));
+  platform.Run(start, TicksFor(robot, judge.criteria().transient_seconds));
   LiveRun live;
   const ObserveRobots observe = [&](const LiveProposal& proposal) -> Result<Trajectory> {
     Trajectory window = platform.Run(proposal.robot_params, kTicksPerLiveWindow);
@@ -192,7 +181,7 @@ std::vector<OutcomeMethod> DefaultOutcomeMethods() {
 }
 
 Result<SeedOutcome> RunOutcomeSeed(uint64_t seed, const OutcomeSpec& spec, const OutcomeInputs& in) {
-  const std::unique_ptr<SwarmPlatform> platform = in.make_platform();
+  const std::shared_ptr<SwarmPlatform> platform = in.make_platform();
   const PlatformDescription robot = platform->description();
   Result<GroundTruth> made = GroundTruth::For(robot);
   if (!made.ok()) return made.status();
@@ -227,9 +216,9 @@ Result<SeedOutcome> RunOutcomeSeed(uint64_t seed, const OutcomeSpec& spec, const
 
   // Fresh recordings of every preset, labelled by the paper and by the ground truth.
   RobotDataset paper_labels, measured_labels;
-  const RunOnPlatform fresh_recordings = Runner(*platform, StreamSeed(seed, Stream::kFresh));
+  const RunOnPlatform fresh_recordings = FreshPlacements(platform, StreamSeed(seed, Stream::kFresh));
   for (const Preset& p : in.presets) {
-    Result<Trajectory> recorded = fresh_recordings(p.params, Ticks(robot, spec.record_seconds));
+    Result<Trajectory> recorded = fresh_recordings(p.params, TicksFor(robot, spec.record_seconds));
     if (!recorded.ok()) return recorded.status();
     const BehaviourVerdict verdict = judge.JudgeBehaviour(*recorded);
     out.presets.push_back({p.name, p.intent == "collective", verdict.collective, verdict.collective_share()});
@@ -243,7 +232,7 @@ Result<SeedOutcome> RunOutcomeSeed(uint64_t seed, const OutcomeSpec& spec, const
   for (const OutcomeMethod& method : spec.methods) {
     MethodOutcome m;
     m.method = method;
-    Result<std::optional<TransferLibrary>> library = MethodLibrary(method, spec, in, *platform, seed, &m.growth);
+    Result<std::optional<TransferLibrary>> library = MethodLibrary(method, spec, in, platform, seed, &m.growth);
     if (!library.ok()) return library.status();
     const TransferLibrary* lib = *library ? &**library : nullptr;
     for (size_t s = 0; s < starts.size(); ++s) {

@@ -2,7 +2,6 @@
 
 #include "server/core/library_versions.h"
 #include "server/core/stored_robot_data.h"
-#include "storage/status_context.h"
 
 namespace comot {
 

@@ -4,7 +4,6 @@
 
 #include "engine/platform/platform_json.h"
 #include "server/core/telemetry_window.h"
-#include "storage/status_context.h"
 
 namespace comot {
 namespace {

@@ -8,7 +8,6 @@
 #include "data/bundled_data.h"
 #include "engine/common/fnv.h"
 #include "engine/platform/platform_json.h"
-#include "storage/status_context.h"
 
 namespace comot {
 namespace {

@@ -2,7 +2,6 @@
 
 #include "engine/platform/trajectory_features.h"
 #include "server/core/stored_frames.h"
-#include "storage/status_context.h"
 
 namespace comot {
 namespace {

@@ -5,7 +5,6 @@
 
 #include "storage/frames_codec.h"
 #include "storage/records.h"
-#include "storage/status_context.h"
 #include "storage/validation.h"
 
 namespace comot {

@@ -6,9 +6,9 @@
 #include <utility>
 #include <vector>
 
-#include "clients/comotctl/paper_experiment.h"
+#include "experiments/paper/paper_experiment.h"
 
-namespace comot::cli {
+namespace comot::experiments {
 
 // What the run was, for the report's configuration table.
 struct PaperProvenance {
@@ -32,4 +32,4 @@ struct PaperReport {
 PaperReport RenderPaperReport(const PaperSpec& spec, const std::vector<SeedResult>& results,
                               const PaperProvenance& provenance, const std::string& figures_link);
 
-}  // namespace comot::cli
+}  // namespace comot::experiments

@@ -1,10 +1,10 @@
-#include "clients/comotctl/svg_chart.h"
+#include "experiments/svg_chart.h"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 
-namespace comot::cli {
+namespace comot::experiments {
 namespace {
 
 constexpr double kWidth = 720, kHeight = 420;
@@ -249,4 +249,4 @@ std::string GroupedBarChart(const std::string& title, const std::string& y_label
   return svg + "</svg>\n";
 }
 
-}  // namespace comot::cli
+}  // namespace comot::experiments

@@ -7,10 +7,13 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "engine/coverage/coverage.h"
+#include "engine/platform/presets.h"
+#include "engine/platform/swarm_platform.h"
 #include "engine/recognition/knowledge_base.h"
 #include "engine/transfer/robot_recognition.h"
 #include "engine/transfer/source_statistics.h"
@@ -18,10 +21,8 @@
 #include "engine/tuning/comot_policy.h"
 #include "experiments/extraction.h"
 
-namespace comot::cli {
+namespace comot::experiments {
 
-using experiments::Extraction;
-using experiments::ExtractionName;
 
 // How robot data reaches the knowledge base and CoMoT: no library, or a library extracted one way
 // with some options.
@@ -111,6 +112,7 @@ struct DistributionPanel {
 struct SeedResult {
   std::string platform;  // short name: pioneer / sphero
   PlatformDescription description;
+  std::vector<Preset> presets;  // the platform's
   uint64_t seed = 0;
   std::vector<RecognitionResult> recognition;
   std::vector<double> fresh_polarisation;  // per preset of the recognition recordings; needs no library
@@ -127,20 +129,24 @@ struct PaperInputs {
   const KnowledgeBase& kb;
   const ComotPolicy& policy;
   const SourceStatistics& source;
+  const std::vector<Preset>& presets;  // every platform's (Tables 1–2)
+  // A fresh simulation by the name the results carry ("pioneer", "sphero"); each seed builds its
+  // own, so seeds may run in parallel.
+  std::function<std::unique_ptr<SwarmPlatform>(const std::string& name)> make_platform;
 };
 
 // Called after each step of a seed's work with what was done (for progress on stderr).
 using StepDone = std::function<void(const std::string& what)>;
 // Steps RunPaperSeed reports on `platform`, for a progress total.
-int StepsPerSeed(const PaperSpec& spec, const PlatformDescription& platform);
+int StepsPerSeed(const PaperSpec& spec, const PlatformDescription& platform, const std::vector<Preset>& presets);
 
 // The reference judge of a platform: the one-shot library with default options (robust, same_name,
 // recognition view) from recordings of seed `spec.judge_seed`.
-TransferLibrary BuildReferenceJudge(const std::string& platform, const PaperSpec& spec, const PaperInputs& in);
+Result<TransferLibrary> BuildReferenceJudge(const std::string& platform, const PaperSpec& spec, const PaperInputs& in);
 
 // Everything above for one platform and seed. Builds its own platform instances, so seeds may run in
 // parallel threads.
-SeedResult RunPaperSeed(const std::string& platform, uint64_t seed, const PaperSpec& spec, const PaperInputs& in,
-                        const TransferLibrary& judge, const StepDone& done);
+Result<SeedResult> RunPaperSeed(const std::string& platform, uint64_t seed, const PaperSpec& spec, const PaperInputs& in,
+                                const TransferLibrary& judge, const StepDone& done);
 
-}  // namespace comot::cli
+}  // namespace comot::experiments

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-namespace comot::cli {
+namespace comot::experiments {
 
 struct Series {
   std::string name;
@@ -64,4 +64,4 @@ std::string GroupedBarChart(const std::string& title, const std::string& y_label
                             const std::vector<std::string>& groups, const std::vector<BarSeries>& series,
                             double y_min, double y_max);
 
-}  // namespace comot::cli
+}  // namespace comot::experiments

@@ -1,4 +1,4 @@
-#include "clients/comotctl/paper_report.h"
+#include "experiments/paper/paper_report.h"
 
 #include <algorithm>
 #include <cmath>
@@ -6,23 +6,16 @@
 #include <map>
 #include <sstream>
 
-#include "clients/comotctl/cli_support.h"
-#include "clients/comotctl/platforms.h"
-#include "clients/comotctl/svg_chart.h"
 #include "engine/common/quantile.h"
 #include "experiments/markdown.h"
 #include "experiments/paper_reference.h"
+#include "experiments/svg_chart.h"
 
-namespace comot::cli {
+namespace comot::experiments {
 namespace {
 
-using experiments::PaperCoverage;
-using experiments::PaperRecognition;
-using experiments::PaperTable3;
-using experiments::PaperTunedReward;
-
-using experiments::MdTable;
-using experiments::Sample;
+// Numbers as every report writes them.
+std::string Fixed(double value, int decimals) { return MarkdownFixed(value, decimals); }
 
 const std::vector<std::string> kPalette = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd",
                                            "#8c564b", "#e377c2", "#7f7f7f", "#bcbd22", "#17becf"};
@@ -204,7 +197,7 @@ std::string RecognitionSection(const std::vector<std::string>& platforms, const 
     md << "### " << PlatformTitle(platform) << "\n\n" << table.Render();
 
     // Which presets the default-option methods get right.
-    const std::vector<Preset> presets = PlatformPresets(seeds.front()->description);
+    const std::vector<Preset>& presets = seeds.front()->presets;
     std::vector<size_t> shown;
     std::vector<std::string> header = {"preset", "label"};
     for (size_t m = 0; m < seeds.front()->recognition.size(); ++m) {
@@ -452,9 +445,11 @@ bool PaperOrderingHolds(const PaperSpec& spec, const std::vector<const SeedResul
   return means[0] >= means[1] && means[1] >= means[2];
 }
 
-std::string RandomPresetWaRange(const PlatformDescription& d, const std::string& intent) {
+std::string RandomPresetWaRange(const std::vector<Preset>& presets, const std::string& intent) {
   Sample wa;
-  for (const Preset& p : PlatformPresets(d, intent)) wa.Add(p.params[Param::kWa]);
+  for (const Preset& p : presets) {
+    if (p.intent == intent) wa.Add(p.params[Param::kWa]);
+  }
   return "[" + Fixed(wa.Min(), 2) + ", " + Fixed(wa.Max(), 2) + "]";
 }
 
@@ -478,7 +473,7 @@ std::string Investigation(const PaperSpec& spec, const std::vector<const SeedRes
   if (one_shot < 0 || iterative < 0) return "";
   const PlatformDescription& d = seeds.front()->description;
   Sample random_wa, collective_wa, boid_wa, robot_wa, own, judge, polarisation, truth;
-  for (const Preset& p : PlatformPresets(d)) (p.intent == "collective" ? collective_wa : random_wa).Add(p.params[Param::kWa]);
+  for (const Preset& p : seeds.front()->presets) (p.intent == "collective" ? collective_wa : random_wa).Add(p.params[Param::kWa]);
   for (const SeedResult* r : seeds) {
     for (const GrowthRecord& g : r->growth) {
       if (OptionsLabel(g.options) != OptionsLabel(PaperDefaultOptions())) continue;
@@ -502,7 +497,7 @@ std::string Investigation(const PaperSpec& spec, const std::vector<const SeedRes
   std::string fixed;  // parameters every random preset shares: B2R of a constant returns the constant
   for (int p = 0; p < kParamCount; ++p) {
     Sample values;
-    for (const Preset& preset : PlatformPresets(d, "random")) values.Add(preset.params.values[p]);
+    for (const Preset& preset : PresetsOf(seeds.front()->presets, d.name, "random")) values.Add(preset.params.values[p]);
     if (values.Max() == values.Min()) fixed += (fixed.empty() ? "" : ", ") + std::string(kParamNames[p]);
   }
   const bool trapped = robot_wa.Max() <= random_wa.Max() + 1e-9 && random_wa.Max() < collective_wa.Min();
@@ -597,8 +592,8 @@ std::string TuningSection(const PaperSpec& spec, const std::vector<std::string>&
        << TuningTable(spec, seeds, Judge::kGroundTruth, platform)
        << "CoMoT steps and wall time per tuning (boid-space simulation included):\n\n" << StepsTable(spec, seeds)
        << "Where the tuned configurations landed (robot units; the random presets' Wa lie in "
-       << RandomPresetWaRange(seeds.front()->description, "random") << ", the collective presets' in "
-       << RandomPresetWaRange(seeds.front()->description, "collective") << "):\n\n"
+       << RandomPresetWaRange(seeds.front()->presets, "random") << ", the collective presets' in "
+       << RandomPresetWaRange(seeds.front()->presets, "collective") << "):\n\n"
        << TunedConfigurationTable(spec, seeds) << GrowthTables(spec, seeds) << Investigation(spec, seeds);
   }
   return md.str();
@@ -841,4 +836,4 @@ PaperReport RenderPaperReport(const PaperSpec& spec, const std::vector<SeedResul
   return report;
 }
 
-}  // namespace comot::cli
+}  // namespace comot::experiments
