@@ -341,7 +341,9 @@ TEST_F(GrowthTest, AGrowthJobRunsUntilTheLibraryIsBalanced) {
   ASSERT_TRUE(updates->Finish().ok());
   EXPECT_EQ(last.state(), v1::Job::SUCCEEDED) << last.message();
   EXPECT_DOUBLE_EQ(last.progress(), 1.0);
-  EXPECT_THAT(last.message(), HasSubstr("balanced after 6 iterations"));
+  EXPECT_THAT(last.message(), HasSubstr("balanced after 6 iterations; 0 rejected by the ground truth"));
+  EXPECT_EQ(last.result().stop(), "balanced");
+  EXPECT_EQ(last.result().rejected(), 0u);
   EXPECT_EQ(last.result().counts().random(), 6u);
   EXPECT_EQ(gateway.runs(), 6);
   const v1::GetGrowthHistoryResponse history = History();

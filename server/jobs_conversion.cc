@@ -44,6 +44,8 @@ Status ToProto(const JobRecord& job, v1::Job* out) {
     to->set_library_version(result["library_version"].get<std::int64_t>());
   }
   to->set_steps(result.value("steps", 0u));
+  to->set_rejected(result.value("rejected", 0u));
+  to->set_stop(result.value("stop", std::string()));
   if (result.contains("counts") && result["counts"].is_object()) {
     const nlohmann::json& counts = result["counts"];
     to->mutable_counts()->set_random(counts.value("random", std::uint64_t{0}));
