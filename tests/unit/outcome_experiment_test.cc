@@ -6,28 +6,17 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "data/bundled_data.h"
 #include "robot_gateways/sphero/sphero_swarm.h"
+#include "tests/unit/bundled_artefacts.h"
 
 namespace comot::experiments {
 namespace {
 
 using ::testing::HasSubstr;
 
-struct Bundled {
-  KnowledgeBase kb = *KnowledgeBase::FromJson(embedded::KnowledgeBaseJson());
-  ComotPolicy policy = *ComotPolicy::FromJson(embedded::PolicyJson(), kb, BoidPlatform());
-  SourceStatistics source = *SourceStatistics::FromJson(embedded::SourceStatisticsJson());
-  std::vector<Preset> presets = PresetsOf(*ParsePresets(embedded::PresetsJson()), "spherobolt");
-};
-
-const Bundled& Data() {
-  static const Bundled data;
-  return data;
-}
-
 OutcomeInputs SpheroInputs() {
-  return {Data().kb, Data().policy, Data().source, Data().presets, [] { return std::make_unique<SpheroSwarm>(); }};
+  static const std::vector<Preset> sphero = PresetsOf(Bundled().presets, "spherobolt");
+  return {Bundled().kb, Bundled().policy, Bundled().source, sphero, [] { return std::make_unique<SpheroSwarm>(); }};
 }
 
 OutcomeSpec SmallSpec() {

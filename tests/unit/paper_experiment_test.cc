@@ -7,29 +7,17 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "data/bundled_data.h"
 #include "experiments/paper/paper_report.h"
 #include "robot_gateways/sphero/sphero_swarm.h"
+#include "tests/unit/bundled_artefacts.h"
 
 namespace comot::experiments {
 namespace {
 
 using ::testing::HasSubstr;
 
-struct Bundled {
-  KnowledgeBase kb = *KnowledgeBase::FromJson(embedded::KnowledgeBaseJson());
-  ComotPolicy policy = *ComotPolicy::FromJson(embedded::PolicyJson(), kb, BoidPlatform());
-  SourceStatistics source = *SourceStatistics::FromJson(embedded::SourceStatisticsJson());
-  std::vector<Preset> presets = *ParsePresets(embedded::PresetsJson());
-};
-
-const Bundled& Data() {
-  static const Bundled data;
-  return data;
-}
-
 PaperInputs Inputs() {
-  return {Data().kb, Data().policy, Data().source, Data().presets,
+  return {Bundled().kb, Bundled().policy, Bundled().source, Bundled().presets,
           [](const std::string&) { return std::make_unique<SpheroSwarm>(); }};
 }
 
