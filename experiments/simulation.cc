@@ -7,6 +7,10 @@
 
 namespace comot::experiments {
 
+uint64_t StreamSeed(uint64_t seed, uint64_t stream, uint64_t index) {
+  return Rng::Derive(Rng::Derive(seed, stream).Next(), index).Next();
+}
+
 int TicksFor(const PlatformDescription& platform, double seconds) {
   const double tick = platform.tick_seconds > 0 ? platform.tick_seconds : 1.0;
   return std::max(1, static_cast<int>(std::lround(seconds / tick)));

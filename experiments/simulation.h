@@ -10,6 +10,10 @@
 
 namespace comot::experiments {
 
+// Independent random streams of one seed: the `index`-th seed of stream `stream` (an experiment's
+// own enumeration of its streams), so adding a stream or a run never shifts another's.
+uint64_t StreamSeed(uint64_t seed, uint64_t stream, uint64_t index = 0);
+
 // Control ticks in `seconds` of platform time (a boid tick is one step); at least one.
 int TicksFor(const PlatformDescription& platform, double seconds);
 

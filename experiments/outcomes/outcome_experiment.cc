@@ -21,7 +21,7 @@ constexpr int kWindowTicks = GroundTruth::kTicksPerWindow;
 enum class Stream : uint64_t { kLibraryRecordings = 1, kGrowth, kStarts, kTuning, kEpisodes, kFresh, kLive };
 
 uint64_t StreamSeed(uint64_t seed, Stream stream, uint64_t index = 0) {
-  return Rng::Derive(Rng::Derive(seed, static_cast<uint64_t>(stream)).Next(), index).Next();
+  return experiments::StreamSeed(seed, static_cast<uint64_t>(stream), index);
 }
 
 // A run kept for judging the libraries: its feature rows and the ground truth's verdict on each of
@@ -124,7 +124,7 @@ Result<std::optional<TransferLibrary>> MethodLibrary(const OutcomeMethod& method
 // A live session on the running swarm: the robots run their start configuration through the
 // transient, as robots that were already moving; then every proposal continues the same swarm for
 // one window. The answer's episode is left to the caller.
-Result<LiveRun> TuneLive(SwarmPlatform& platform, const SwarmParams& start, const TransferLibrary* library,
+Result<LiveRun> LiveSession(SwarmPlatform& platform, const SwarmParams& start, const TransferLibrary* library,
                          const OutcomeSpec& spec, const OutcomeInputs& in, GroundTruth& judge, uint64_t placement) {
   const PlatformDescription& robot = platform.description();
   platform.Reset(placement);
@@ -244,7 +244,7 @@ Result<SeedOutcome> RunOutcomeSeed(uint64_t seed, const OutcomeSpec& spec, const
       m.tuned.push_back(episode(s, tuned.robot_chosen, lib));
     }
     for (size_t s = 0; s < starts.size(); ++s) {
-      Result<LiveRun> live = TuneLive(*platform, starts[s].second, lib, spec, in, judge, StreamSeed(seed, Stream::kLive, s));
+      Result<LiveRun> live = LiveSession(*platform, starts[s].second, lib, spec, in, judge, StreamSeed(seed, Stream::kLive, s));
       if (!live.ok()) return live.status();
       live->result = episode(s, live->result.params, lib, /*shared=*/false);
       m.live.push_back(std::move(*live));

@@ -21,7 +21,7 @@ constexpr int kTicksPerWindow = 10;
 enum class Stream : uint64_t { kTraining = 1, kFresh, kGrowthRuns, kGrowthTuning, kTuning, kEpisode, kJudge };
 
 uint64_t StreamSeed(uint64_t seed, Stream stream, uint64_t index = 0) {
-  return Rng::Derive(Rng::Derive(seed, static_cast<uint64_t>(stream)).Next(), index).Next();
+  return experiments::StreamSeed(seed, static_cast<uint64_t>(stream), index);
 }
 
 // Runs as `run` does and hands each trajectory's ground-truth share of collective windows to
