@@ -14,7 +14,8 @@ Result<double> LengthPerTickPerSpeedUnit(const PlatformDescription& p) {
   if (!(p.physics.speed_unit_per_second > 0)) {
     return Status::FailedPrecondition("platform " + p.name +
                                       " does not describe how far its speed unit goes "
-                                      "(physics.speed_unit_per_second): no grounded configuration transfer");
+                                      "(physics.speed_unit_per_second): no grounded configuration transfer (describe its physics, "
+                                      "or choose configuration algorithm1)");
   }
   return p.physics.speed_unit_per_second * p.tick_seconds;
 }

@@ -42,6 +42,7 @@ TEST(GroundedConfiguration, NeedsToKnowHowFarASpeedUnitGoes) {
   Result<TransferMapping> m = GroundedMapping(bare, BoidPlatform());
   ASSERT_FALSE(m.ok());
   EXPECT_THAT(m.status().message(), HasSubstr("physics.speed_unit_per_second"));
+  EXPECT_THAT(m.status().message(), HasSubstr("or choose configuration algorithm1"));
 }
 
 TEST(GroundedConfiguration, ProjectionMakesTheRobotsPhysicsHold) {
