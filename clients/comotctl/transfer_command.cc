@@ -14,7 +14,7 @@ namespace comot::cli {
 namespace {
 
 struct LibraryFlags {
-  std::string configuration = "algorithm1", mode = "robust", selection = "same_name", view = "recognition", balance = "class_balanced";
+  std::string configuration = "grounded", mode = "robust", selection = "same_name", view = "recognition", balance = "class_balanced";
   std::string source;  // source statistics file; empty: bundled
   double seconds = 30.0;  // robot time per recorded behaviour (the paper's ≈ 30 s per scenario)
   uint64_t seed = 1;
@@ -22,8 +22,8 @@ struct LibraryFlags {
 
 void AddLibraryFlags(CLI::App* command, LibraryFlags& f) {
   command->add_option("--configuration", f.configuration,
-                      "How parameters cross: algorithm1 (the paper), bounds (linear between the platforms' bounds) "
-                      "or grounded (physical similarity, then made feasible for the robot)")
+                      "How parameters cross: grounded (physical similarity, then made feasible for the robot; the "
+                      "server's default too), algorithm1 (the paper) or bounds (linear between the platforms' bounds)")
       ->capture_default_str()->check(CLI::IsMember({"algorithm1", "bounds", "grounded"}));
   command->add_option("--mode", f.mode, "paper (Eq. 3) or robust (location and scale, clamped)")
       ->capture_default_str()->check(CLI::IsMember({"paper", "robust"}));
