@@ -95,7 +95,10 @@ BehaviourVerdict GroundTruth::JudgeBehaviour(const Trajectory& trajectory, int t
   SwarmOrder sum;
   for (size_t start = 0; start + size <= frames.size(); start += size) {
     // Times from the run's first report, so windows replayed from storage are judged alike.
-    if (frames[start].seconds - frames.front().seconds < criteria_.transient_seconds - 1e-9) continue;
+    if (frames[start].seconds - frames.front().seconds < criteria_.transient_seconds - 1e-9) {
+      ++verdict.first_window;
+      continue;
+    }
     verdict.windows.push_back(JudgeWindow(std::span(frames).subspan(start, size)));
     Accumulate(sum, verdict.windows.back().mean);
     verdict.collective_windows += verdict.windows.back().collective ? 1 : 0;

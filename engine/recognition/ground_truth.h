@@ -38,6 +38,9 @@ struct WindowVerdict {
 
 struct BehaviourVerdict {
   std::vector<WindowVerdict> windows;  // the judged windows, after the transient
+  // windows[i] is the trajectory's window first_window + i (of ticks_per_window frames each): the
+  // ones before it fall in the transient.
+  size_t first_window = 0;
   int collective_windows = 0;
   SwarmOrder mean;                     // over the judged windows
   bool collective = false;

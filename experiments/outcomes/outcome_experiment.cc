@@ -1,7 +1,6 @@
 #include "experiments/outcomes/outcome_experiment.h"
 
 #include <cmath>
-#include <span>
 
 #include "engine/common/rng.h"
 #include "engine/platform/param_sampling.h"
@@ -48,14 +47,8 @@ Judged JudgeEpisode(const Trajectory& trajectory, const SwarmParams& params, Gro
   out.fresh.rows = TrajectoryFeatures(trajectory, params);
   const size_t rows_per_window = static_cast<size_t>(robots) * kWindowTicks;
   for (double f : RobotWindowFractions(out.fresh.rows, rows_per_window, kb, library)) out.run.library_reward += Reward(f);
-  const std::vector<TrajectoryFrame>& frames = trajectory.frames;
-  for (size_t start = 0; start + kWindowTicks <= frames.size(); start += kWindowTicks) {
-    if (frames[start].seconds - frames.front().seconds < judge.criteria().transient_seconds - 1e-9) {
-      out.fresh.window_truth.push_back(std::nullopt);
-    } else {
-      out.fresh.window_truth.push_back(judge.JudgeWindow(std::span(frames).subspan(start, kWindowTicks)).collective);
-    }
-  }
+  out.fresh.window_truth.assign(verdict.first_window, std::nullopt);
+  for (const WindowVerdict& w : verdict.windows) out.fresh.window_truth.push_back(w.collective);
   return out;
 }
 

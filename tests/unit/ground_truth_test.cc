@@ -86,6 +86,7 @@ TEST(GroundTruth, ABehaviourIsJudgedOnItsWindowsAfterTheTransient) {
   }
   const BehaviourVerdict verdict = judge.JudgeBehaviour(run);
   ASSERT_EQ(verdict.windows.size(), 8u);  // windows 5..12 of 12 start at or after 10 s
+  EXPECT_EQ(verdict.first_window, 4u);    // windows[0] is the trajectory's fifth window
   EXPECT_EQ(verdict.collective_windows, 8);
   EXPECT_TRUE(verdict.collective);
   // Judged as if it were a stored replay starting at another clock.
