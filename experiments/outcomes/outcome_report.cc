@@ -29,16 +29,27 @@ bool IsPreset(const JudgedRun& run) { return run.start.rfind("uniform", 0) != 0;
 
 enum class Starts { kAll, kPresets, kUniform };
 
-// Share of a seed's runs the ground truth calls collective.
-double CollectiveShare(const std::vector<JudgedRun>& runs, Starts which) {
-  double collective = 0, n = 0;
-  for (const JudgedRun& r : runs) {
-    if (which == Starts::kPresets && !IsPreset(r)) continue;
-    if (which == Starts::kUniform && IsPreset(r)) continue;
-    collective += r.collective ? 1 : 0;
+// Share of `items` that `pass`, among those `counted` (0 when none is).
+template <typename T, typename Pass, typename Counted>
+double ShareOf(const std::vector<T>& items, Pass pass, Counted counted) {
+  double passed = 0, n = 0;
+  for (const T& item : items) {
+    if (!counted(item)) continue;
+    passed += pass(item) ? 1 : 0;
     n += 1;
   }
-  return n > 0 ? collective / n : 0.0;
+  return n > 0 ? passed / n : 0.0;
+}
+template <typename T, typename Pass>
+double ShareOf(const std::vector<T>& items, Pass pass) {
+  return ShareOf(items, pass, [](const T&) { return true; });
+}
+
+// Share of a seed's runs the ground truth calls collective.
+double CollectiveShare(const std::vector<JudgedRun>& runs, Starts which) {
+  return ShareOf(
+      runs, [](const JudgedRun& r) { return r.collective; },
+      [which](const JudgedRun& r) { return which == Starts::kAll || IsPreset(r) == (which == Starts::kPresets); });
 }
 
 double MeanOf(const std::vector<JudgedRun>& runs, double JudgedRun::*field) {
@@ -70,11 +81,8 @@ Sample TunedCollective(const PlatformOutcomes* p, std::string_view method, Start
 
 // Share of a method's live sessions whose answer swarms in its episode, by the ground truth.
 Sample LiveCollective(const PlatformOutcomes* p, std::string_view method) {
-  return OverSeeds(p, method, [](const MethodOutcome& m) {
-    double collective = 0;
-    for (const LiveRun& l : m.live) collective += l.result.collective ? 1 : 0;
-    return m.live.empty() ? 0.0 : collective / static_cast<double>(m.live.size());
-  });
+  return OverSeeds(p, method,
+                   [](const MethodOutcome& m) { return ShareOf(m.live, [](const LiveRun& l) { return l.result.collective; }); });
 }
 
 // Median over every live session of the first proposed window the ground truth calls collective,
@@ -271,9 +279,7 @@ std::string PlatformSection(const PlatformOutcomes& p, const OutcomeSpec& spec) 
                Ratio(over([](const MethodOutcome& m) { return m.recognition_vs_measured; })), growth,
                Percent(LiveCollective(&p, name)), FirstCollectiveWindow(p, name),
                Percent(over([](const MethodOutcome& m) {
-                 double converged = 0;
-                 for (const LiveRun& l : m.live) converged += l.converged ? 1 : 0;
-                 return m.live.empty() ? 0.0 : converged / static_cast<double>(m.live.size());
+                 return ShareOf(m.live, [](const LiveRun& l) { return l.converged; });
                }))});
   }
   out << table.Render();
