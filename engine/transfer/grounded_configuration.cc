@@ -81,24 +81,30 @@ SwarmParams ProjectFeasible(const PlatformDescription& robot, SwarmParams params
   params[Param::kVmax] = std::max(vmax_floor, std::min(params[Param::kVmax], vmax_feasible));
   const double vmax = params[Param::kVmax];
   params[Param::kVmin] = std::min(vmax, std::max({params[Param::kVmin], 0.5 * vmax, moving}));
-  if (stops) {
-    // v²/2a with v and a in speed units, times the length one speed unit covers per second.
-    const double stopping = vmax * vmax / (2.0 * physics.max_deceleration) * physics.speed_unit_per_second;
-    params[Param::kRs] = std::max(params[Param::kRs], stopping + physics.body_length);
-  }
-  params[Param::kPs] = 1.0;
-  if (ws_max > 0 && vmax > ws_max * params[Param::kRs]) {
-    // The strongest separation allowed cancels full speed only from a wider radius.
-    params[Param::kWs] = ws_max;
-    params[Param::kRs] = vmax / ws_max;
-  } else if (params[Param::kRs] > 0) {
-    // Exactly strong enough to cancel full speed at Rs: stronger drowns alignment (tuned Pioneer
-    // configurations with Ws · Rs ≈ 2–3 Vmax reached polarisation 0.4–0.6), weaker lets robots close in.
-    params[Param::kWs] = vmax / params[Param::kRs];
-  }
   const double two_neighbours = std::sqrt(2.0 / (std::numbers::pi * Density(robot)));
   params[Param::kRa] = std::max(params[Param::kRa], two_neighbours);
   params[Param::kRc] = std::max(params[Param::kRc], two_neighbours);
+  // v²/2a with v and a in speed units, times the length one speed unit covers per second.
+  const double rs_floor =
+      stops ? vmax * vmax / (2.0 * physics.max_deceleration) * physics.speed_unit_per_second + physics.body_length : 0.0;
+  // Separation acts in the inner half of the narrower neighbourhood at most: a robot then has an
+  // annulus where it aligns and coheres without being pushed out of reach (tuned Sphero
+  // configurations with Rs ≈ Ra split into pairs: 9 of the 80 tuned starts of seeds 1–5 failed so).
+  const double inner_half = 0.5 * std::min(params[Param::kRa], params[Param::kRc]);
+  double rs = std::min(std::max(params[Param::kRs], rs_floor), std::max(rs_floor, inner_half));
+  if (ws_max > 0 && vmax > ws_max * rs) {
+    // The strongest separation allowed cancels full speed only from a wider radius.
+    params[Param::kWs] = ws_max;
+    rs = vmax / ws_max;
+  } else if (rs > 0) {
+    // Exactly strong enough to cancel full speed at Rs: stronger drowns alignment (tuned Pioneer
+    // configurations with Ws · Rs ≈ 2–3 Vmax reached polarisation 0.4–0.6), weaker lets robots close in.
+    params[Param::kWs] = vmax / rs;
+  }
+  params[Param::kRs] = rs;
+  // Separation and cohesion act on every tick: a robot that skips cohesion drifts out of its group.
+  params[Param::kPs] = 1.0;
+  params[Param::kPc] = 1.0;
   if (params[Param::kRc] > 0) params[Param::kWc] = std::min(params[Param::kWc], 2.0 * vmax / params[Param::kRc]);
   return Clamp(robot, params);
 }

@@ -26,6 +26,9 @@
 //    it does not drown alignment;
 //  - Ra, Rc ≥ the radius that holds two expected neighbours at the arena's density (π R² ρ = 2), so
 //    alignment and cohesion see someone;
+//  - Rs no wider than half the narrower of Ra and Rc (unless stopping needs more), so a robot has a
+//    ring where it aligns and coheres without being pushed out of reach; cohesion, like separation,
+//    acts on every tick (Pc = 1);
 //  - Wc ≤ 2 · Vmax / Rc: cohesion towards a neighbour at the edge of Rc stays within twice the top
 //    speed, so it cannot pile the swarm up.
 // Inside that feasible set the two directions are exact inverses (grounded_configuration_test).

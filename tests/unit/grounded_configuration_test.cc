@@ -1,5 +1,6 @@
 #include "engine/transfer/grounded_configuration.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include <gmock/gmock.h>
@@ -57,6 +58,12 @@ TEST(GroundedConfiguration, ProjectionMakesTheRobotsPhysicsHold) {
     const double stopping = vmax * vmax / (2 * robot.physics.max_deceleration) * robot.physics.speed_unit_per_second;
     EXPECT_GE(p[Param::kRs], stopping + robot.physics.body_length - 1e-9);
     EXPECT_EQ(p[Param::kPs], 1.0);
+    EXPECT_EQ(p[Param::kPc], 1.0);
+    const double inner_half = 0.5 * std::min(p[Param::kRa], p[Param::kRc]);
+    const bool strongest_separation = p[Param::kWs] == robot.bound(Param::kWs).max;
+    if (!strongest_separation) {
+      EXPECT_LE(p[Param::kRs], std::max(stopping + robot.physics.body_length, inner_half) + 1e-9);
+    }
     EXPECT_NEAR(p[Param::kWs] * p[Param::kRs], vmax, 1e-9);
     const double two_neighbours = std::sqrt(2.0 / (std::acos(-1.0) * 3.0 / 40000.0));
     EXPECT_GE(p[Param::kRa], two_neighbours - 1e-9);
