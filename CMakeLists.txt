@@ -40,6 +40,7 @@ endif()
 
 add_subdirectory(engine)
 add_subdirectory(proto)
+add_subdirectory(contract)
 add_subdirectory(data)
 add_subdirectory(storage)
 add_subdirectory(robot_gateways/sphero)

@@ -1,8 +1,8 @@
-#include "server/proto_json.h"
+#include "contract/proto_json.h"
 
 #include <google/protobuf/util/json_util.h>
 
-namespace comot::server {
+namespace comot::contract {
 
 grpc::Status ToJson(const google::protobuf::Message& message, std::string* json) {
   google::protobuf::util::JsonPrintOptions options;
@@ -31,4 +31,4 @@ grpc::Status FromJson(std::string_view json, google::protobuf::Message* message)
   return grpc::Status::OK;
 }
 
-}  // namespace comot::server
+}  // namespace comot::contract

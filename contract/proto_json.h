@@ -10,7 +10,7 @@
 #include <google/protobuf/message.h>
 #include <grpcpp/support/status.h>
 
-namespace comot::server {
+namespace comot::contract {
 
 // lowerCamelCase names, enums by name, and fields without presence printed even when zero (so a
 // client sees `"accepted": "0"` rather than nothing); compact. Fails (INTERNAL) only for values the
@@ -22,4 +22,4 @@ grpc::Status ToJson(const google::protobuf::Message& message, std::string* json)
 // the parser's account of the problem.
 grpc::Status FromJson(std::string_view json, google::protobuf::Message* message);
 
-}  // namespace comot::server
+}  // namespace comot::contract

@@ -1,6 +1,6 @@
 // The JSON mapping of every comot.v1 message: each round-trips through ToJson/FromJson unchanged,
 // field names come out in lowerCamelCase, and the mistakes clients make are reported.
-#include "server/proto_json.h"
+#include "contract/proto_json.h"
 
 #include <gtest/gtest.h>
 
@@ -14,7 +14,7 @@
 #include "comot/v1/tuning.pb.h"
 #include "comot/v1/types.pb.h"
 
-namespace comot::server {
+namespace comot::contract {
 namespace {
 
 using google::protobuf::Descriptor;
@@ -157,4 +157,4 @@ TEST(ProtoJsonTest, AcceptsProtoFieldNamesToo) {
 }
 
 }  // namespace
-}  // namespace comot::server
+}  // namespace comot::contract

@@ -1,6 +1,6 @@
-#include "server/status_codes.h"
+#include "contract/status_codes.h"
 
-namespace comot::server {
+namespace comot::contract {
 
 int HttpStatusFor(grpc::StatusCode code) {
   switch (code) {
@@ -45,4 +45,20 @@ std::string_view StatusCodeName(grpc::StatusCode code) {
   }
 }
 
-}  // namespace comot::server
+int ExitCodeFor(grpc::StatusCode code) {
+  switch (code) {
+    case grpc::StatusCode::NOT_FOUND: return exit_code::kNotFound;
+    case grpc::StatusCode::INVALID_ARGUMENT:
+    case grpc::StatusCode::OUT_OF_RANGE: return exit_code::kInvalidArgument;
+    case grpc::StatusCode::UNAUTHENTICATED:
+    case grpc::StatusCode::PERMISSION_DENIED: return exit_code::kUnauthenticated;
+    case grpc::StatusCode::FAILED_PRECONDITION: return exit_code::kFailedPrecondition;
+    case grpc::StatusCode::UNAVAILABLE:
+    case grpc::StatusCode::DEADLINE_EXCEEDED: return exit_code::kUnavailable;
+    case grpc::StatusCode::ALREADY_EXISTS:
+    case grpc::StatusCode::ABORTED: return exit_code::kAlreadyExists;
+    default: return exit_code::kOther;
+  }
+}
+
+}  // namespace comot::contract

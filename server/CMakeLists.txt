@@ -25,14 +25,12 @@ add_library(comot_server_infra STATIC
   message_fields.cc
   metrics.cc
   operational_routes.cc
-  proto_json.cc
   server_options.cc
   signals.cc
-  status_codes.cc
 )
 target_include_directories(comot_server_infra PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(comot_server_infra
-  PUBLIC gRPC::grpc++ protobuf::libprotobuf prometheus-cpp::core CLI11::CLI11
+  PUBLIC comot_contract gRPC::grpc++ protobuf::libprotobuf prometheus-cpp::core CLI11::CLI11
   PRIVATE gRPC::grpc++_reflection civetweb::civetweb OpenSSL::SSL spdlog::spdlog nlohmann_json::nlohmann_json
           ${CMAKE_DL_LIBS})
 target_compile_definitions(comot_server_infra PRIVATE
@@ -55,7 +53,6 @@ if(COMOT_BUILD_TESTS)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 30)
   endfunction()
 
-  comot_server_test(proto_json_test)
   comot_server_test(message_fields_test)
   comot_server_test(auth_test)
   comot_server_test(http_server_test)

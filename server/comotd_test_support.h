@@ -23,8 +23,8 @@
 #include "comot/v1/tuning.grpc.pb.h"
 #include "robot_gateways/sphero/sphero_swarm.h"
 #include "server/comotd.h"
-#include "server/proto_json.h"
-#include "server/status_codes.h"
+#include "contract/proto_json.h"
+#include "contract/status_codes.h"
 #include "server/test_http_client.h"
 #include "server/types_conversion.h"
 #include "storage/store_test_support.h"
@@ -47,7 +47,7 @@ inline void AddFrames(const std::vector<TrajectoryFrame>& frames, google::protob
 
 inline std::string Json(const google::protobuf::Message& message) {
   std::string json;
-  EXPECT_TRUE(ToJson(message, &json).ok());
+  EXPECT_TRUE(contract::ToJson(message, &json).ok());
   return json;
 }
 
@@ -60,9 +60,9 @@ inline void ExpectSameAnswer(const grpc::Status& status, const google::protobuf:
     EXPECT_EQ(http.body, Json(grpc_response));
     return;
   }
-  EXPECT_EQ(http.status, HttpStatusFor(status.error_code())) << http.body;
+  EXPECT_EQ(http.status, contract::HttpStatusFor(status.error_code())) << http.body;
   const nlohmann::json error = nlohmann::json::parse(http.body);
-  EXPECT_EQ(error.value("code", ""), StatusCodeName(status.error_code()));
+  EXPECT_EQ(error.value("code", ""), contract::StatusCodeName(status.error_code()));
   EXPECT_EQ(error.value("message", ""), status.error_message());
 }
 

@@ -14,7 +14,7 @@
 #include "comot/v1/library.grpc.pb.h"
 #include "server/auth.h"
 #include "server/http_server.h"
-#include "server/proto_json.h"
+#include "contract/proto_json.h"
 #include "server/test_grpc_client.h"
 #include "server/test_http_client.h"
 
@@ -308,7 +308,7 @@ TEST_F(GrpcServerTest, HttpTwinAnswersWithTheSameJson) {
     ASSERT_TRUE(twin.ok());
     if (status.ok()) {
       std::string json;
-      ASSERT_TRUE(ToJson(response, &json).ok());
+      ASSERT_TRUE(contract::ToJson(response, &json).ok());
       EXPECT_EQ(twin->status, 200);
       EXPECT_EQ(twin->body, json);
     } else {

@@ -13,8 +13,8 @@
 #include <spdlog/spdlog.h>
 
 #include "server/message_fields.h"
-#include "server/proto_json.h"
-#include "server/status_codes.h"
+#include "contract/proto_json.h"
+#include "contract/status_codes.h"
 
 namespace comot::server {
 namespace {
@@ -89,9 +89,9 @@ bool IsBlank(std::string_view text) {
 }  // namespace
 
 HttpResponse ErrorResponse(const grpc::Status& status, int http_status) {
-  const nlohmann::json body = {{"code", StatusCodeName(status.error_code())}, {"message", status.error_message()}};
+  const nlohmann::json body = {{"code", contract::StatusCodeName(status.error_code())}, {"message", status.error_message()}};
   HttpResponse response;
-  response.status = http_status != 0 ? http_status : HttpStatusFor(status.error_code());
+  response.status = http_status != 0 ? http_status : contract::HttpStatusFor(status.error_code());
   response.code = status.error_code();
   // Messages may quote what a client sent; invalid UTF-8 in it must not make the error unprintable.
   response.body = body.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
@@ -103,7 +103,7 @@ HttpResponse ErrorResponse(const grpc::Status& status, int http_status) {
 
 grpc::Status DecodeRpcRequest(const RouteRequest& route_request, google::protobuf::Message* request) {
   if (!IsBlank(route_request.http.body)) {
-    if (grpc::Status parsed = FromJson(route_request.http.body, request); !parsed.ok()) return parsed;
+    if (grpc::Status parsed = contract::FromJson(route_request.http.body, request); !parsed.ok()) return parsed;
   }
   for (const auto& [name, value] : route_request.query_params) {
     if (grpc::Status set = SetFieldFromText(request, name, value); !set.ok()) return set;
@@ -129,7 +129,7 @@ grpc::Status DecodeRpcRequest(const RouteRequest& route_request, google::protobu
 HttpResponse RpcResponse(const grpc::Status& status, const google::protobuf::Message& response) {
   if (!status.ok()) return ErrorResponse(status);
   HttpResponse http;
-  if (grpc::Status printed = ToJson(response, &http.body); !printed.ok()) return ErrorResponse(printed);
+  if (grpc::Status printed = contract::ToJson(response, &http.body); !printed.ok()) return ErrorResponse(printed);
   return http;
 }
 

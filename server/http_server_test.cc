@@ -9,7 +9,7 @@
 
 #include "comot/v1/library.pb.h"
 #include "server/operational_routes.h"
-#include "server/proto_json.h"
+#include "contract/proto_json.h"
 #include "server/test_http_client.h"
 
 namespace comot::server {
@@ -129,7 +129,7 @@ class Frontend {
 
 std::string Json(const google::protobuf::Message& message) {
   std::string json;
-  EXPECT_TRUE(ToJson(message, &json).ok());
+  EXPECT_TRUE(contract::ToJson(message, &json).ok());
   return json;
 }
 

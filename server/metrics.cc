@@ -2,7 +2,7 @@
 
 #include <prometheus/text_serializer.h>
 
-#include "server/status_codes.h"
+#include "contract/status_codes.h"
 
 namespace comot::server {
 namespace {
@@ -83,7 +83,7 @@ void ServerMetrics::RecordRequest(Transport transport, std::string_view method, 
   const std::string transport_name = TransportName(transport);
   const std::string method_name(method);
   requests_
-      .Add({{"method", method_name}, {"code", std::string(StatusCodeName(code))}, {"transport", transport_name}})
+      .Add({{"method", method_name}, {"code", std::string(contract::StatusCodeName(code))}, {"transport", transport_name}})
       .Increment();
   request_duration_.Add({{"method", method_name}, {"transport", transport_name}}, kRequestSeconds)
       .Observe(seconds);

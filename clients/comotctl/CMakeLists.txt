@@ -52,7 +52,7 @@ add_library(comotctl_server STATIC
   server_tune_command.cc
   server_values.cc
 )
-target_link_libraries(comotctl_server PUBLIC comotctl_health_proto comot_proto comot_server_infra comot_engine CLI11::CLI11)
+target_link_libraries(comotctl_server PUBLIC comotctl_health_proto comot_proto comot_contract comot_engine CLI11::CLI11)
 comot_warnings(comotctl_server)
 target_link_libraries(comotctl PRIVATE comotctl_server)
 

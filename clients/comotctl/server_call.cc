@@ -2,7 +2,7 @@
 
 #include <iostream>
 
-#include "server/proto_json.h"
+#include "contract/proto_json.h"
 
 namespace comot::cli {
 
@@ -13,7 +13,7 @@ const ServerConnection& ServerSession::connection() {
 
 std::string MessageJson(const google::protobuf::Message& message) {
   std::string json;
-  const grpc::Status status = server::ToJson(message, &json);
+  const grpc::Status status = contract::ToJson(message, &json);
   if (!status.ok()) throw CommandError(status.error_message());
   return json;
 }

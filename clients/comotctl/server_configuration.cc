@@ -4,10 +4,17 @@
 
 #include "clients/comotctl/server_values.h"
 #include "comot/v1/library.grpc.pb.h"
+#include "contract/types_conversion.h"
 #include "engine/platform/presets.h"
 
 namespace comot::cli {
 namespace {
+
+v1::SwarmParams WireParams(const SwarmParams& params) {
+  v1::SwarmParams out;
+  contract::ToProto(params, &out);
+  return out;
+}
 
 v1::Behaviour FindBehaviour(ServerSession& session, const std::string& platform,
                             const std::function<bool(const v1::Behaviour&)>& wanted, const std::string& what) {
@@ -21,7 +28,7 @@ v1::Behaviour FindBehaviour(ServerSession& session, const std::string& platform,
   }
   throw CommandError("platform " + platform + " has no " + what + " (named behaviours: " +
                          (named.empty() ? "none" : named) + ")",
-                     server_exit::kNotFound);
+                     contract::exit_code::kNotFound);
 }
 
 }  // namespace
@@ -49,14 +56,14 @@ ResolvedConfiguration ResolveConfiguration(ServerSession& session, const std::st
         FindBehaviour(session, platform, [&](const v1::Behaviour& b) { return b.name() == flags.preset; },
                       "behaviour named '" + flags.preset + "'");
     if (flags.params.empty()) return {behaviour.id(), behaviour.params()};
-    return {std::nullopt,
-            ToProto(Require(ParseParamAssignments(flags.params, FromProto(behaviour.params())), "--params"))};
+    const SwarmParams stored = Require(contract::ParamsFromProto(behaviour.params(), "params"), "the server's behaviour");
+    return {std::nullopt, WireParams(Require(ParseParamAssignments(flags.params, stored), "--params"))};
   }
   if (flags.params.empty()) {
     throw CommandError("give a configuration: --behaviour-id N, --preset NAME and/or --params Ws=...,Wa=...", 2);
   }
   // Without a preset ResolveParams insists on all 11 parameters, so none is silently zero.
-  return {std::nullopt, ToProto(ResolveParams(platform, "", flags.params))};
+  return {std::nullopt, WireParams(ResolveParams(platform, "", flags.params))};
 }
 
 }  // namespace comot::cli

@@ -2,7 +2,6 @@
 
 #include <chrono>
 
-#include "server/status_codes.h"
 
 namespace comot::cli {
 
@@ -71,26 +70,10 @@ void ServerConnection::Prepare(grpc::ClientContext& context, CallLength length) 
   }
 }
 
-int ExitCodeFor(grpc::StatusCode code) {
-  switch (code) {
-    case grpc::StatusCode::NOT_FOUND: return server_exit::kNotFound;
-    case grpc::StatusCode::INVALID_ARGUMENT:
-    case grpc::StatusCode::OUT_OF_RANGE: return server_exit::kInvalidArgument;
-    case grpc::StatusCode::UNAUTHENTICATED:
-    case grpc::StatusCode::PERMISSION_DENIED: return server_exit::kUnauthenticated;
-    case grpc::StatusCode::FAILED_PRECONDITION: return server_exit::kFailedPrecondition;
-    case grpc::StatusCode::UNAVAILABLE:
-    case grpc::StatusCode::DEADLINE_EXCEEDED: return server_exit::kUnavailable;
-    case grpc::StatusCode::ALREADY_EXISTS:
-    case grpc::StatusCode::ABORTED: return server_exit::kAlreadyExists;
-    default: return 1;
-  }
-}
-
 CommandError ServerError(const grpc::Status& status) {
-  return CommandError("server: " + std::string(server::StatusCodeName(status.error_code())) + ": " +
+  return CommandError("server: " + std::string(contract::StatusCodeName(status.error_code())) + ": " +
                           status.error_message(),
-                      ExitCodeFor(status.error_code()));
+                      contract::ExitCodeFor(status.error_code()));
 }
 
 }  // namespace comot::cli

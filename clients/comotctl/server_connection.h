@@ -11,20 +11,15 @@
 #include <grpcpp/grpcpp.h>
 
 #include "clients/comotctl/cli_support.h"
+#include "contract/status_codes.h"
 
 namespace comot::cli {
 
-// Exit codes of the server commands, beyond comotctl's 1 (other errors) and 2 (bad configuration
-// flags); CLI11's own parse errors keep their codes (105 and up).
+// Exit codes of the server commands beyond the contract's (contract/status_codes.h: one per class of
+// server error); CLI11's own parse errors keep their codes (105 and up).
 namespace server_exit {
-inline constexpr int kNotFound = 3;             // NOT_FOUND
-inline constexpr int kInvalidArgument = 4;      // INVALID_ARGUMENT, OUT_OF_RANGE, rejected windows
-inline constexpr int kUnauthenticated = 5;      // UNAUTHENTICATED, PERMISSION_DENIED
-inline constexpr int kFailedPrecondition = 6;   // FAILED_PRECONDITION
-inline constexpr int kUnavailable = 7;          // UNAVAILABLE, DEADLINE_EXCEEDED, health NOT_SERVING
-inline constexpr int kAlreadyExists = 8;        // ALREADY_EXISTS, ABORTED
-inline constexpr int kJobFailed = 9;            // a watched job ended FAILED
-inline constexpr int kJobCancelled = 10;        // a watched job ended CANCELLED
+inline constexpr int kJobFailed = 9;      // a watched job ended FAILED
+inline constexpr int kJobCancelled = 10;  // a watched job ended CANCELLED
 }  // namespace server_exit
 
 // The --help footer that documents the codes above.
@@ -63,10 +58,7 @@ class ServerConnection {
   std::shared_ptr<grpc::Channel> channel_;
 };
 
-// The exit code for a failed call's status code (1 for codes without a class of their own).
-int ExitCodeFor(grpc::StatusCode code);
-
-// "server: NOT_FOUND: <the server's message>", with ExitCodeFor(code).
+// "server: NOT_FOUND: <the server's message>", with contract::ExitCodeFor(code).
 CommandError ServerError(const grpc::Status& status);
 
 }  // namespace comot::cli

@@ -21,7 +21,7 @@ void AddServerHealthCommand(CLI::App& server, const SessionPtr& session) {
       return session->options().address + (service->empty() ? "" : " " + *service) + ": " + status + "\n";
     });
     if (response.status() != grpc::health::v1::HealthCheckResponse::SERVING) {
-      throw CommandError("server " + session->options().address + " is " + status, server_exit::kUnavailable);
+      throw CommandError("server " + session->options().address + " is " + status, contract::exit_code::kUnavailable);
     }
   });
 }

@@ -77,7 +77,7 @@ void WatchJob(ServerSession& session, const std::string& job_id) {
   if (!seen || !Finished(job.state())) {
     throw CommandError("the watch of job " + job_id + " ended before the job did" +
                            (seen ? " (last state " + JobStateName(job.state()) + ")" : ""),
-                       server_exit::kUnavailable);
+                       contract::exit_code::kUnavailable);
   }
   if (!session.json()) std::cout << JobDetails(job);
   if (job.state() == v1::Job::FAILED) {

@@ -6,7 +6,7 @@
 #include "clients/comotctl/server_commands.h"
 #include "clients/comotctl/server_values.h"
 #include "comot/v1/library.grpc.pb.h"
-#include "server/proto_json.h"
+#include "contract/proto_json.h"
 
 namespace comot::cli {
 namespace {
@@ -93,7 +93,7 @@ void AddServerPlatformCommands(CLI::App& server, const SessionPtr& session) {
       ->check(CLI::ExistingFile);
   create->callback([session, file] {
     v1::CreatePlatformRequest request;
-    const grpc::Status parsed = server::FromJson(ReadFile(*file), request.mutable_description());
+    const grpc::Status parsed = contract::FromJson(ReadFile(*file), request.mutable_description());
     if (!parsed.ok()) throw CommandError(*file + ": " + parsed.error_message());
     CallAndPrint(*session, &Stub::CreatePlatform, request, PlatformDetails);
   });

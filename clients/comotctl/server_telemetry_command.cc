@@ -62,7 +62,7 @@ void Upload(ServerSession& session, const UploadOptions& o) {
   if (summary.rejected() > 0) {
     throw CommandError("the server rejected " + std::to_string(summary.rejected()) + " of " +
                            std::to_string(windows.size()) + " windows",
-                       server_exit::kInvalidArgument);
+                       contract::exit_code::kInvalidArgument);
   }
 }
 

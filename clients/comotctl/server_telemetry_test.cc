@@ -172,17 +172,10 @@ TEST(UploadArguments, RejectsWhatCannotBeRight) {
   EXPECT_NE(ParseUpload({__FILE__, "--gateway-id", "g"}, o), "");  // --platform is required
 }
 
-TEST(ServerErrors, CarryTheCodeNameTheServersMessageAndAnExitCodePerClass) {
+TEST(ServerErrors, CarryTheCodeNameTheServersMessageAndTheContractsExitCode) {
   const CommandError error = ServerError(grpc::Status(grpc::StatusCode::NOT_FOUND, "platform 'roomba' not found"));
   EXPECT_STREQ(error.what(), "server: NOT_FOUND: platform 'roomba' not found");
   EXPECT_EQ(error.exit_code(), 3);
-  EXPECT_EQ(ExitCodeFor(grpc::StatusCode::INVALID_ARGUMENT), 4);
-  EXPECT_EQ(ExitCodeFor(grpc::StatusCode::UNAUTHENTICATED), 5);
-  EXPECT_EQ(ExitCodeFor(grpc::StatusCode::FAILED_PRECONDITION), 6);
-  EXPECT_EQ(ExitCodeFor(grpc::StatusCode::UNAVAILABLE), 7);
-  EXPECT_EQ(ExitCodeFor(grpc::StatusCode::DEADLINE_EXCEEDED), 7);
-  EXPECT_EQ(ExitCodeFor(grpc::StatusCode::ALREADY_EXISTS), 8);
-  EXPECT_EQ(ExitCodeFor(grpc::StatusCode::INTERNAL), 1);
 }
 
 }  // namespace

@@ -11,24 +11,11 @@
 #include "clients/comotctl/server_connection.h"
 #include "clients/comotctl/server_values.h"
 #include "comot/v1/gateway.grpc.pb.h"
+#include "contract/types_conversion.h"
 #include "robot_gateways/sphero/sphero_swarm.h"
 
 namespace comot::cli {
 namespace {
-
-v1::Frame ToProto(const TrajectoryFrame& frame) {
-  v1::Frame out;
-  out.set_seconds(frame.seconds);
-  for (size_t r = 0; r < frame.swarm.size(); ++r) {
-    v1::RobotState& robot = *out.add_robots();
-    robot.set_x(frame.swarm.x[r]);
-    robot.set_y(frame.swarm.y[r]);
-    robot.set_vx(frame.swarm.vx[r]);
-    robot.set_vy(frame.swarm.vy[r]);
-    robot.set_heading(frame.heading[r]);
-  }
-  return out;
-}
 
 using Stream = grpc::ClientReaderWriter<v1::GatewayMessage, v1::ServerMessage>;
 
@@ -38,7 +25,7 @@ bool Run(Stream& stream, const v1::RunJob& job, const std::string& gateway_id, u
   SpheroSwarm swarm;
   swarm.Reset(job.seed());
   const int ticks = static_cast<int>(job.seconds() / swarm.description().tick_seconds + 0.5);
-  const std::vector<TrajectoryFrame> frames = swarm.Run(FromProto(job.params()), ticks).frames;
+  const std::vector<TrajectoryFrame> frames = swarm.Run(Require(contract::ParamsFromProto(job.params(), "params"), "run job"), ticks).frames;
   const size_t window_ticks = job.window_ticks() > 0 ? job.window_ticks() : 10;
   v1::GatewayMessage result;
   v1::RunResult& run = *result.mutable_run_result();
@@ -52,7 +39,7 @@ bool Run(Stream& stream, const v1::RunJob& job, const std::string& gateway_id, u
     window.set_sequence(next_sequence++);
     window.set_platform(swarm.description().name);
     window.set_behaviour_id(job.behaviour_id());  // the server stored the run's behaviour before sending it
-    for (size_t f = start; f < std::min(frames.size(), start + window_ticks); ++f) *window.add_frames() = ToProto(frames[f]);
+    for (size_t f = start; f < std::min(frames.size(), start + window_ticks); ++f) contract::ToProto(frames[f], window.add_frames());
     if (!stream.Write(message)) return false;
   }
   run.set_last_sequence(next_sequence - 1);

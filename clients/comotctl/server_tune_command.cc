@@ -7,6 +7,7 @@
 #include "clients/comotctl/server_telemetry.h"
 #include "clients/comotctl/server_values.h"
 #include "comot/v1/tuning.grpc.pb.h"
+#include "contract/types_conversion.h"
 
 namespace comot::cli {
 namespace {
@@ -27,7 +28,8 @@ std::string TuneReport(const TuneOptions& o, const v1::TuneRequest& request, con
   Table table(header);
   const auto add = [&table](const std::string& name, const v1::SwarmParams& params) {
     std::vector<std::string> row = {name};
-    for (double value : FromProto(params).values) row.push_back(Number(value));
+    const SwarmParams values = Require(contract::ParamsFromProto(params, "params"), "the server's " + name);
+    for (double value : values.values) row.push_back(Number(value));
     table.Add(row);
   };
   add("robot start", request.current_params());

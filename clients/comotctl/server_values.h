@@ -1,5 +1,5 @@
-// comot.v1 values in the server commands: the parameters between engine and wire, and how tables
-// show timestamps, labels, counts and parameters.
+// How the server commands' tables show comot.v1 values: timestamps, labels, counts and parameters.
+// The values themselves cross by the contract (contract/types_conversion.h), as they do in comotd.
 #pragma once
 
 #include <string>
@@ -8,7 +8,6 @@
 
 #include "comot/v1/jobs.pb.h"
 #include "comot/v1/types.pb.h"
-#include "engine/platform/swarm_params.h"
 
 namespace comot::cli {
 
@@ -25,15 +24,11 @@ std::string FormatCounts(const v1::BehaviourCounts& counts);
 std::string JobStateName(v1::Job::State state);
 std::string JobKindName(v1::Job::Kind kind);
 
-// The 11 parameters between the engine's struct and the wire; FromProto reads an absent parameter
-// as NaN, so it can never pass for a real zero.
-v1::SwarmParams ToProto(const SwarmParams& params);
-SwarmParams FromProto(const v1::SwarmParams& params);
-
 // Up to six significant digits: "0.25", "1200", "1.5e-05".
 std::string Number(double value);
 
-// "Ws=0.1,Wa=0.5,..." as the offline commands print configurations.
+// "Ws=0.1,Wa=0.5,..." as the offline commands print configurations; the contract's error in
+// parentheses for parameters a message leaves out.
 std::string FormatProtoParams(const v1::SwarmParams& params);
 
 }  // namespace comot::cli
