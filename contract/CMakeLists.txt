@@ -1,8 +1,9 @@
 # comot_contract: what every program that speaks comot.v1 agrees on, written once — the engine's
-# types on the wire, the protobuf JSON mapping, and what each status code means over HTTP and as an
-# exit status. comotd's front ends, comotctl and comot-gateway link it; it knows neither the
+# types on the wire, the protobuf JSON mapping, what each status code means over HTTP and as an
+# exit status, and how a client connects (channel, TLS, bearer token). comotd's front ends, comotctl and comot-gateway link it; it knows neither the
 # server nor any client.
 add_library(comot_contract STATIC
+  client_channel.cc
   proto_json.cc
   status_codes.cc
   types_conversion.cc

@@ -40,7 +40,7 @@ set_tests_properties(comotctl_cli PROPERTIES TIMEOUT 300)
 if(TARGET comotd)
   add_test(NAME comotctl_server_cli
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/comotctl_server_test.sh $<TARGET_FILE:comotctl> $<TARGET_FILE:comotd>
-                   $<TARGET_FILE:server_test_gateway>)
+                   $<TARGET_FILE:comot-gateway>)
   set_tests_properties(comotctl_server_cli PROPERTIES TIMEOUT 300)
   add_test(NAME readme_walk_and_listing
            COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/readme_test.sh ${PROJECT_SOURCE_DIR}/README.md

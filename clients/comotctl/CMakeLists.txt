@@ -11,12 +11,8 @@ add_executable(comotctl
   simulate_command.cc
   transfer_command.cc
 )
-target_link_libraries(comotctl PRIVATE comot_engine comot_experiments comot_sphero comot_bundled_data CLI11::CLI11)
+target_link_libraries(comotctl PRIVATE comot_engine comot_experiments comot_platforms comot_bundled_data CLI11::CLI11)
 comot_warnings(comotctl)
-if(COMOT_BUILD_GATEWAYS)
-  target_link_libraries(comotctl PRIVATE comot_pioneer_sim)
-  target_compile_definitions(comotctl PRIVATE COMOT_WITH_PIONEER)
-endif()
 
 # `comotctl server ...`, the commands that talk to comotd over gRPC: a library so that its unit
 # test and test gateway link the same code (each adds cli_support.cc, which comotctl compiles
@@ -61,8 +57,4 @@ if(COMOT_BUILD_TESTS)
   target_link_libraries(server_telemetry_test PRIVATE comotctl_server comot_bundled_data GTest::gtest_main)
   comot_warnings(server_telemetry_test)
   gtest_discover_tests(server_telemetry_test TEST_PREFIX "comotctl." DISCOVERY_TIMEOUT 60)
-  # A simulated Sphero gateway that serves growth jobs in tests/cli/comotctl_server_test.sh.
-  add_executable(server_test_gateway server_test_gateway.cc cli_support.cc)
-  target_link_libraries(server_test_gateway PRIVATE comotctl_server comot_sphero comot_bundled_data)
-  comot_warnings(server_test_gateway)
 endif()

@@ -52,7 +52,7 @@ void RunOutcomes(const OutcomeFlags& f) {
   std::vector<experiments::PlatformOutcomes> platforms;
   std::vector<std::vector<Preset>> presets;
   for (const std::string& key : f.platforms) {
-    if (std::find(PlatformNames().begin(), PlatformNames().end(), key) == PlatformNames().end()) {
+    if (!KnownPlatform(key)) {
       throw CommandError("outcomes: this build has no platform '" + key + "'");
     }
     platforms.push_back({key, Title(key), std::vector<experiments::SeedOutcome>(static_cast<size_t>(f.seeds))});

@@ -116,7 +116,7 @@ PaperProvenance Describe(const PaperFlags& f, const KnowledgeBase& kb, const Com
                         " boid rows of seed " + std::to_string(source.provenance.value("seed", 0)) + ", rater " +
                         source.provenance.value("rater", "?") + ", mixed class-balanced (bundled data/source_statistics.json)";
   for (const std::string name : {"pioneer", "sphero"}) {
-    if (std::find(PlatformNames().begin(), PlatformNames().end(), name) != PlatformNames().end()) p.platforms.push_back(name);
+    if (KnownPlatform(name)) p.platforms.push_back(name);
   }
   p.quick = f.quick;
   return p;

@@ -1,33 +1,25 @@
 #include "clients/comotctl/platforms.h"
 
 #include "clients/comotctl/cli_support.h"
-#include "engine/boids/boid_swarm_platform.h"
-#include "robot_gateways/sphero/sphero_swarm.h"
-#ifdef COMOT_WITH_PIONEER
-#include "robot_gateways/pioneer_sim/pioneer_swarm.h"
-#endif
+#include "robot_gateways/platform_registry.h"
 
 namespace comot::cli {
 
 const std::vector<std::string>& PlatformNames() {
-#ifdef COMOT_WITH_PIONEER
-  static const std::vector<std::string> names = {"boids", "pioneer", "pioneer-spread", "sphero"};
-#else
-  static const std::vector<std::string> names = {"boids", "sphero"};
-#endif
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> out;
+    for (const RegisteredPlatform& p : RegisteredPlatforms()) out.push_back(p.aliases.empty() ? p.name : p.aliases.front());
+    return out;
+  }();
   return names;
 }
 
+bool KnownPlatform(const std::string& name) { return FindPlatform(name).ok(); }
+
 std::unique_ptr<SwarmPlatform> MakePlatform(const std::string& name) {
-  if (name == "boids") return std::make_unique<BoidSwarmPlatform>();
-  if (name == "sphero" || name == "spherobolt") return std::make_unique<SpheroSwarm>();
-#ifdef COMOT_WITH_PIONEER
-  if (name == "pioneer" || name == "pioneer3dx") return std::make_unique<PioneerSwarm>();
-  if (name == "pioneer-spread") return std::make_unique<PioneerSwarm>(PioneerSwarmOptions::Spread());
-  throw CommandError("unknown platform '" + name + "' (known: boids, pioneer, pioneer-spread, sphero)", 2);
-#else
-  throw CommandError("unknown platform '" + name + "' (known: boids, sphero; this build has no Bullet gateways)", 2);
-#endif
+  Result<const RegisteredPlatform*> found = FindPlatform(name);
+  if (!found.ok()) throw CommandError(found.status().message(), 2);
+  return (*found)->make();
 }
 
 std::vector<Preset> PlatformPresets(const PlatformDescription& platform, const std::string& intent) {

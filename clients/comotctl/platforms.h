@@ -1,4 +1,5 @@
-// The platform simulations comotctl drives, by name, and how a command runs configurations on them.
+// The platform simulations comotctl drives, by name (robot_gateways/platform_registry.h: the same
+// list comot-gateway serves), and their presets.
 #pragma once
 
 #include <memory>
@@ -10,10 +11,13 @@
 
 namespace comot::cli {
 
-// boids, pioneer and pioneer-spread (when built with the Bullet gateways: the lab deployment and the
-// earlier spread one, PioneerSwarmOptions) and sphero.
+// Each registered platform by the short name the experiments' reports use: boids, pioneer and
+// pioneer-spread (when built with the Bullet gateways: the lab deployment and the earlier spread
+// one, PioneerSwarmOptions) and sphero.
 const std::vector<std::string>& PlatformNames();
-// Accepts the short names above and the platforms' own (pioneer3dx, spherobolt).
+// Short names and the registry's own (pioneer3dx, spherobolt-sim, ...).
+bool KnownPlatform(const std::string& name);
+// Throws CommandError (exit 2) naming the known platforms for an unknown name.
 std::unique_ptr<SwarmPlatform> MakePlatform(const std::string& name);
 
 // The bundled presets of a platform whose intent is `intent` ("" for all), ordered by name (the JSON

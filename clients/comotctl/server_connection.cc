@@ -11,24 +11,6 @@ const char kServerExitCodesHelp[] =
     "6 FAILED_PRECONDITION (e.g. no active library, no gateway connected), 7 UNAVAILABLE or DEADLINE_EXCEEDED "
     "(also: health not SERVING), 8 ALREADY_EXISTS, 9 watched job FAILED, 10 watched job CANCELLED.";
 
-namespace {
-
-std::string Trimmed(const std::string& text) {
-  const char* blank = " \t\r\n";
-  const size_t first = text.find_first_not_of(blank);
-  if (first == std::string::npos) return "";
-  return text.substr(first, text.find_last_not_of(blank) - first + 1);
-}
-
-std::shared_ptr<grpc::ChannelCredentials> Credentials(const ConnectionOptions& options) {
-  if (options.tls_ca_file.empty()) return grpc::InsecureChannelCredentials();
-  grpc::SslCredentialsOptions ssl;
-  ssl.pem_root_certs = ReadFile(options.tls_ca_file);
-  return grpc::SslCredentials(ssl);
-}
-
-}  // namespace
-
 void AddConnectionOptions(CLI::App* command, ConnectionOptions& options) {
   CLI::Option_group* group = command->add_option_group("Server connection");
   group->add_option("--server", options.address, "comotd's gRPC address HOST:PORT")
@@ -50,18 +32,16 @@ void AddConnectionOptions(CLI::App* command, ConnectionOptions& options) {
       ->check(CLI::NonNegativeNumber);
 }
 
-ServerConnection::ServerConnection(const ConnectionOptions& options) : options_(options) {
-  std::string token = options.token;
-  if (!options.token_file.empty()) {
-    token = Trimmed(ReadFile(options.token_file));
-    if (token.empty()) throw CommandError("--token-file " + options.token_file + " is empty");
-  }
-  if (!token.empty()) authorization_ = "Bearer " + token;
-  channel_ = grpc::CreateChannel(options.address, Credentials(options));
-}
+ServerConnection::ServerConnection(const ConnectionOptions& options)
+    : options_(options),
+      channel_(Require(contract::ClientChannel::Open({.address = options.address,
+                                                      .token = options.token,
+                                                      .token_file = options.token_file,
+                                                      .tls_ca_file = options.tls_ca_file}),
+                       "server connection")) {}
 
 void ServerConnection::Prepare(grpc::ClientContext& context, CallLength length) const {
-  if (!authorization_.empty()) context.AddMetadata("authorization", authorization_);
+  channel_.Authorize(context);
   const double seconds = length == CallLength::kUnary ? options_.timeout_seconds : options_.stream_timeout_seconds;
   if (seconds > 0) {
     context.set_deadline(std::chrono::system_clock::now() +

@@ -11,6 +11,7 @@
 #include <grpcpp/grpcpp.h>
 
 #include "clients/comotctl/cli_support.h"
+#include "contract/client_channel.h"
 #include "contract/status_codes.h"
 
 namespace comot::cli {
@@ -47,15 +48,14 @@ class ServerConnection {
   // lazy: an unreachable server shows up as UNAVAILABLE on the first call.
   explicit ServerConnection(const ConnectionOptions& options);
 
-  const std::shared_ptr<grpc::Channel>& channel() const { return channel_; }
+  const std::shared_ptr<grpc::Channel>& channel() const { return channel_.channel(); }
 
   // Attaches the token (when there is one) and the deadline for a call of `length`.
   void Prepare(grpc::ClientContext& context, CallLength length) const;
 
  private:
   ConnectionOptions options_;
-  std::string authorization_;  // "Bearer <token>", or empty without a token
-  std::shared_ptr<grpc::Channel> channel_;
+  contract::ClientChannel channel_;
 };
 
 // "server: NOT_FOUND: <the server's message>", with contract::ExitCodeFor(code).

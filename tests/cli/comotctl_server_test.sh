@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # `comotctl server ...` against a real comotd: starts one on free loopback ports with a temporary
 # database and token file, runs every server subcommand, checks outputs, exit codes and the server's
-# messages, and stops it with SIGTERM. Growth jobs are served by server_test_gateway, a simulated
-# Sphero gateway.
-#   comotctl_server_test.sh PATH_TO_COMOTCTL PATH_TO_COMOTD PATH_TO_SERVER_TEST_GATEWAY
+# messages, and stops it with SIGTERM. Growth jobs are served by comot-gateway driving the simulated
+# Sphero swarm.
+#   comotctl_server_test.sh PATH_TO_COMOTCTL PATH_TO_COMOTD PATH_TO_COMOT_GATEWAY
 set -uo pipefail
 ctl=$1
 comotd=$2
@@ -118,11 +118,21 @@ expect "tune unknown tuner" 4 "server: INVALID_ARGUMENT: .*tuner" -- "$ctl" serv
   --tuner annealing "${auth[@]}"
 expect "tune out of bounds" 4 "server: INVALID_ARGUMENT" -- "$ctl" server tune --platform spherobolt --preset SR1 --params Ra=100000 "${auth[@]}"
 
-# Jobs: growth served by the simulated gateway, each window after 30 ms of wall time.
+# Jobs: growth served by comot-gateway, the simulated Sphero running 80 x real time (a 2.5 s window
+# every ~30 ms of wall time, so a long job is still running when it is cancelled).
 expect "jobs list empty" 0 "^id +kind +platform +state" -- "$ctl" server jobs list "${auth[@]}"
-"$gateway" "$COMOT_SERVER" "$work/token" cli-gateway 30 >"$work/gateway.log" 2>&1 &
+# A gateway the server refuses exits with the server's reason and the contract's exit status.
+expect "gateway unknown platform" 2 "unknown platform 'roomba' \(known: .*spherobolt-sim" -- \
+  "$gateway" --platform roomba --gateway-id g
+expect "gateway platform the server lacks" 3 "refused the registration: NOT_FOUND: .*boids" -- \
+  "$gateway" --platform boids --gateway-id g --server "$COMOT_SERVER" --token-file "$work/token"
+expect "gateway wrong token" 5 "refused the registration: UNAUTHENTICATED" -- \
+  "$gateway" --platform spherobolt-sim --gateway-id g --server "$COMOT_SERVER" --token not-the-token
+expect "gateway bad speed" 2 "--speed 'fast'" -- "$gateway" --platform spherobolt-sim --gateway-id g --speed fast
+"$gateway" --platform spherobolt-sim --server "$COMOT_SERVER" --token-file "$work/token" --gateway-id cli-gateway \
+  --speed 80 --spool "$work/gateway.spool" >"$work/gateway.log" 2>&1 &
 gateway_pid=$!
-for _ in $(seq 1 100); do grep -q "^registered" "$work/gateway.log" && break; sleep 0.1; done
+for _ in $(seq 1 100); do grep -q "registered spherobolt" "$work/gateway.log" && break; sleep 0.1; done
 grow=("$ctl" server library grow --platform spherobolt --tune-budget 2 --seed 3 "${auth[@]}")
 expect "grow too short to verify" 4 "server: INVALID_ARGUMENT: run_seconds: .*at least 12.5 s" -- \
   "${grow[@]}" --max-steps 2 --run-seconds 5
