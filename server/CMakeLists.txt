@@ -113,4 +113,8 @@ if(COMOT_BUILD_TESTS)
   comot_integration_test(growth_integration_test)
   comot_integration_test(comotd_process_integration_test)
   add_dependencies(comotd_process_integration_test comotd)
+  comot_integration_test(gateway_process_integration_test)
+  target_compile_definitions(gateway_process_integration_test PRIVATE
+                             COMOT_GATEWAY_BINARY="$<TARGET_FILE:comot-gateway>")
+  add_dependencies(gateway_process_integration_test comot-gateway)
 endif()

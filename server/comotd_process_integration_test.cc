@@ -15,6 +15,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "server/child_process.h"
 #include "server/comotd_test_support.h"
 
 namespace comot::server::testing {
@@ -23,82 +24,32 @@ namespace {
 using ::testing::HasSubstr;
 using namespace std::chrono_literals;
 
-std::string ReadFile(const std::filesystem::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-// One comotd process, its stdout and stderr in files.
+// comotd as a child process, and the addresses it prints.
 class ComotdProcess {
  public:
   ComotdProcess(const std::filesystem::path& dir, std::vector<std::string> args)
-      : out_(dir / ("stdout." + std::to_string(++starts_))), err_(dir / ("stderr." + std::to_string(starts_))) {
-    args.insert(args.begin(), COMOTD_BINARY);
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      ::dup2(::open(out_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600), STDOUT_FILENO);
-      ::dup2(::open(err_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600), STDERR_FILENO);
-      std::vector<char*> argv;
-      for (std::string& arg : args) argv.push_back(arg.data());
-      argv.push_back(nullptr);
-      ::execv(argv[0], argv.data());
-      ::_exit(127);
-    }
-  }
-
-  ~ComotdProcess() {
-    if (pid_ > 0 && !exited_) {
-      ::kill(pid_, SIGKILL);
-      ::waitpid(pid_, nullptr, 0);
-    }
-  }
+      : process_(COMOTD_BINARY, dir, "comotd", std::move(args)) {}
 
   // Waits for the printed addresses; false if the process ended or printed none within 10 s.
   bool WaitUntilServing() {
-    const std::regex grpc(R"(gRPC (\S+))"), http(R"(HTTP http://127\.0\.0\.1:(\d+))");
-    for (auto deadline = std::chrono::steady_clock::now() + 10s; std::chrono::steady_clock::now() < deadline;) {
-      const std::string out = ReadFile(out_);
-      std::smatch g, h;
-      if (std::regex_search(out, g, grpc) && std::regex_search(out, h, http)) {
-        grpc_address_ = g[1];
-        http_port_ = std::stoi(h[1]);
-        return true;
-      }
-      if (HasExited(0ms)) return false;
-      std::this_thread::sleep_for(20ms);
-    }
-    return false;
+    const std::regex both(R"(gRPC (\S+)[\s\S]*HTTP http://127\.0\.0\.1:(\d+))");
+    const std::optional<std::vector<std::string>> found = process_.WaitForOutput(both, 10s);
+    if (!found) return false;
+    grpc_address_ = (*found)[1];
+    http_port_ = std::stoi((*found)[2]);
+    return true;
   }
 
-  void Signal(int signal_number) const { ::kill(pid_, signal_number); }
-
-  // Whether it exited within `timeout`; its exit code in exit_code().
-  bool HasExited(std::chrono::milliseconds timeout) {
-    for (auto deadline = std::chrono::steady_clock::now() + timeout;;) {
-      int status = 0;
-      if (!exited_ && ::waitpid(pid_, &status, WNOHANG) == pid_) {
-        exited_ = true;
-        exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      }
-      if (exited_ || std::chrono::steady_clock::now() >= deadline) return exited_;
-      std::this_thread::sleep_for(10ms);
-    }
-  }
-
-  int exit_code() const { return exit_code_; }
+  void Signal(int signal_number) const { process_.Signal(signal_number); }
+  bool HasExited(std::chrono::milliseconds timeout) { return process_.HasExited(timeout); }
+  int exit_code() const { return process_.exit_code(); }
   const std::string& grpc_address() const { return grpc_address_; }
   int http_port() const { return http_port_; }
-  std::string out() const { return ReadFile(out_); }
-  std::string err() const { return ReadFile(err_); }
+  std::string out() const { return process_.out(); }
+  std::string err() const { return process_.err(); }
 
  private:
-  static inline int starts_ = 0;
-  std::filesystem::path out_, err_;
-  pid_t pid_ = -1;
-  bool exited_ = false;
-  int exit_code_ = -1;
+  ::comot::testing::ChildProcess process_;
   std::string grpc_address_;
   int http_port_ = 0;
 };

@@ -14,6 +14,7 @@
 #include <thread>
 
 #include <CLI/CLI.hpp>
+#include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
 #include "contract/client_channel.h"
@@ -58,7 +59,8 @@ sigset_t BlockStopSignals() {
   return signals;
 }
 
-int Run(const Flags& f) {
+int Run(const Flags& f, const sigset_t& stop_signals) {
+  spdlog::set_default_logger(spdlog::stderr_color_mt("comot-gateway"));
   spdlog::set_level(spdlog::level::from_str(f.log_level));
   Result<const RegisteredPlatform*> platform = FindPlatform(f.platform);
   if (!platform.ok()) {
@@ -89,7 +91,6 @@ int Run(const Flags& f) {
   }
   if ((*spool)->size() > 0) spdlog::info("spool {}: {} windows to resend", f.spool, (*spool)->size());
 
-  const sigset_t stop_signals = BlockStopSignals();
   std::unique_ptr<SwarmPlatform> swarm = (*platform)->make();
   GatewayOptions options;
   options.gateway_id = f.gateway_id;
@@ -125,6 +126,9 @@ int Run(const Flags& f) {
 
 int main(int argc, char** argv) {
   using comot::gateway::Flags;
+  // Before any thread exists, so every thread inherits the mask and a signal that comes early waits
+  // for the waiting thread instead of killing the gateway mid-write.
+  const sigset_t stop_signals = comot::gateway::BlockStopSignals();
   Flags f;
   CLI::App app{"comot-gateway: a robot swarm as a gateway of comotd — runs the server's jobs on the robots and "
                "streams their telemetry, losing nothing across reconnects and restarts"};
@@ -151,5 +155,5 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : comot::contract::exit_code::kBadFlags;
   }
-  return comot::gateway::Run(f);
+  return comot::gateway::Run(f, stop_signals);
 }

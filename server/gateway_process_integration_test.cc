@@ -1,0 +1,216 @@
+// comot-gateway and comotd as a lab runs them — two processes on loopback, a real SQLite file —
+// and killed as a lab loses them. A growth job's runs go to the gateway driving the simulated Sphero
+// swarm; a gateway killed with SIGKILL while the server had not acknowledged its last windows, and
+// a server killed with SIGKILL in the middle of a run, both end with every window of the gateway
+// stored exactly once: sequences 1…N, none twice, none missing.
+#include <netinet/in.h>
+#include <sys/socket.h>
+
+#include <csignal>
+#include <regex>
+#include <set>
+#include <thread>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "server/child_process.h"
+#include "server/comotd_test_support.h"
+#include "storage/store.h"
+
+namespace comot::server::testing {
+namespace {
+
+using ::comot::testing::ChildProcess;
+using ::testing::HasSubstr;
+using namespace std::chrono_literals;
+
+constexpr char kGatewayId[] = "sphero-lab";
+
+// A loopback port nobody listens on now, so a restarted comotd can take the address its gateway
+// keeps reconnecting to.
+int FreePort() {
+  const int s = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in address{};
+  address.sin_family = AF_INET;
+  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  socklen_t length = sizeof address;
+  ::bind(s, reinterpret_cast<sockaddr*>(&address), sizeof address);
+  ::getsockname(s, reinterpret_cast<sockaddr*>(&address), &length);
+  ::close(s);
+  return ntohs(address.sin_port);
+}
+
+// The fixture's helpers (uploads, behaviours) talk to comotd the process, not an in-process server.
+class GatewayProcessTest : public ComotdTest {
+ protected:
+  void SetUp() override {
+    token_file_ = dir_.path() / "token";
+    std::ofstream(token_file_) << kToken << "\n";
+    std::filesystem::permissions(token_file_, std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
+    std::filesystem::create_directories(dir_.path() / "var");
+    address_ = "127.0.0.1:" + std::to_string(FreePort());
+    StartComotd();
+    ASSERT_EQ(UploadPresetWindows(v1::LABEL_RANDOM).accepted(), 6u);  // where growth starts
+  }
+
+  void StartComotd() {
+    comotd_ = std::make_unique<ChildProcess>(
+        COMOTD_BINARY, dir_.path(), "comotd",
+        std::vector<std::string>{"--grpc-listen", address_, "--http-listen", "127.0.0.1:0", "--db", Options().db_path,
+                                 "--token-file", token_file_.string()});
+    ASSERT_TRUE(comotd_->WaitForOutput(std::regex("gRPC " + address_), 10s)) << comotd_->err();
+    channel_ = grpc::CreateChannel(address_, grpc::InsecureChannelCredentials());
+    library_ = v1::LibraryService::NewStub(channel_);
+    telemetry_ = v1::TelemetryService::NewStub(channel_);
+    jobs_ = v1::JobService::NewStub(channel_);
+  }
+
+  // The gateway as a lab starts it: the simulated swarm 40 × real time, its spool in the test's directory.
+  std::unique_ptr<ChildProcess> StartGateway() {
+    auto gateway = std::make_unique<ChildProcess>(
+        COMOT_GATEWAY_BINARY, dir_.path(), "gateway",
+        std::vector<std::string>{"--platform", "spherobolt-sim", "--server", address_, "--gateway-id", kGatewayId,
+                                 "--token-file", token_file_.string(), "--speed", "40", "--spool",
+                                 (dir_.path() / "gateway.spool").string()});
+    EXPECT_TRUE(gateway->WaitForOutput(std::regex("registered spherobolt"), 10s)) << gateway->err();
+    return gateway;
+  }
+
+  v1::Job Grow(double run_seconds, std::uint32_t max_steps) {
+    v1::GrowLibraryRequest request;
+    request.set_platform(std::string(kSphero));
+    request.set_run_seconds(run_seconds);
+    request.set_max_steps(max_steps);
+    request.set_tune_budget(2);
+    request.set_seed(5);
+    v1::Job job;
+    const grpc::Status status = library_->GrowLibrary(Context().get(), request, &job);
+    EXPECT_TRUE(status.ok()) << status.error_message();
+    return job;
+  }
+
+  v1::Job WaitForJob(const std::string& id, std::chrono::seconds timeout) {
+    v1::Job job;
+    for (auto deadline = std::chrono::steady_clock::now() + timeout; std::chrono::steady_clock::now() < deadline;) {
+      v1::GetJobRequest request;
+      request.set_job_id(id);
+      EXPECT_TRUE(jobs_->GetJob(Context().get(), request, &job).ok());
+      if (job.state() != v1::Job::QUEUED && job.state() != v1::Job::RUNNING) return job;
+      std::this_thread::sleep_for(50ms);
+    }
+    ADD_FAILURE() << "job " << id << " still " << v1::Job::State_Name(job.state());
+    return job;
+  }
+
+  // Windows the gateway's runs have filed under tuned behaviours so far.
+  std::uint64_t TunedWindows() {
+    std::uint64_t windows = 0;
+    for (const v1::Behaviour& b : Behaviours()) {
+      if (b.origin() == v1::BEHAVIOUR_ORIGIN_TUNED) windows += b.window_count();
+    }
+    return windows;
+  }
+
+  void WaitForTunedWindows(std::uint64_t at_least) {
+    for (auto deadline = std::chrono::steady_clock::now() + 30s;
+         TunedWindows() < at_least && std::chrono::steady_clock::now() < deadline;) {
+      std::this_thread::sleep_for(20ms);
+    }
+    ASSERT_GE(TunedWindows(), at_least);
+  }
+
+  static void Stop(ChildProcess& process) {
+    process.Signal(SIGTERM);
+    ASSERT_TRUE(process.HasExited(10s));
+    EXPECT_EQ(process.exit_code(), 0) << process.err();
+  }
+
+  // Stops comotd and reads the gateway's windows from the database: every sequence 1…N once.
+  void ExpectEveryWindowStoredOnce() {
+    channel_.reset();
+    library_.reset();
+    telemetry_.reset();
+    jobs_.reset();
+    Stop(*comotd_);
+    Result<std::unique_ptr<Store>> store = Store::Open(Options().db_path);
+    ASSERT_TRUE(store.ok()) << store.status().message();
+    auto windows = (*store)->ListWindows(kSphero);
+    ASSERT_TRUE(windows.ok()) << windows.status().message();
+    std::vector<std::int64_t> sequences;
+    for (const auto& w : *windows) {
+      if (w.gateway_id == kGatewayId) sequences.push_back(w.sequence);
+    }
+    ASSERT_FALSE(sequences.empty());
+    const std::set<std::int64_t> unique(sequences.begin(), sequences.end());
+    EXPECT_EQ(unique.size(), sequences.size()) << "a window stored twice";
+    EXPECT_EQ(*unique.begin(), 1);
+    EXPECT_EQ(*unique.rbegin(), static_cast<std::int64_t>(unique.size())) << "a window missing";
+  }
+
+  std::string address_;
+  std::unique_ptr<ChildProcess> comotd_;
+};
+
+TEST_F(GatewayProcessTest, AGrowthJobRunsOnTheGatewayProcess) {
+  auto gateway = StartGateway();
+  const v1::Job done = WaitForJob(Grow(15.0, 2).id(), 60s);
+  EXPECT_EQ(done.state(), v1::Job::SUCCEEDED) << done.message();
+  EXPECT_GT(TunedWindows(), 0u);
+  Stop(*gateway);
+  EXPECT_THAT(gateway->err(), HasSubstr("0 failed"));
+  EXPECT_THAT(gateway->err(), HasSubstr("0 rejected; 0 left in the spool"));
+  ExpectEveryWindowStoredOnce();
+}
+
+// The server is frozen (SIGSTOP) so the gateway's last windows go unacknowledged, then the gateway
+// is killed. Started again on its spool it resends them; the server stores the ones it lacks.
+TEST_F(GatewayProcessTest, AGatewayKilledWithUnacknowledgedWindowsResendsThemFromItsSpool) {
+  auto gateway = StartGateway();
+  const v1::Job started = Grow(60.0, 3);
+  WaitForTunedWindows(4);
+  comotd_->Signal(SIGSTOP);
+  std::this_thread::sleep_for(500ms);  // ~8 windows at 40 × real time
+  gateway->Signal(SIGKILL);
+  ASSERT_TRUE(gateway->HasExited(5s));
+  comotd_->Signal(SIGCONT);
+
+  gateway = StartGateway();
+  const std::optional<std::vector<std::string>> resend =
+      gateway->WaitForOutput(std::regex(R"(spool \S+: (\d+) windows to resend)"), 1s);
+  ASSERT_TRUE(resend) << gateway->err();
+  EXPECT_GT(std::stoi((*resend)[1]), 0);
+  const v1::Job ended = WaitForJob(started.id(), 120s);
+  if (ended.state() == v1::Job::FAILED) {
+    EXPECT_THAT(ended.message(), HasSubstr(kGatewayId));
+  } else {
+    EXPECT_EQ(ended.state(), v1::Job::SUCCEEDED) << ended.message();
+  }
+  Stop(*gateway);
+  EXPECT_THAT(gateway->err(), HasSubstr("0 left in the spool"));
+  ExpectEveryWindowStoredOnce();
+}
+
+// kill -9 of comotd mid-run and a restart on the same database and address: the gateway reconnects
+// by itself, the interrupted job is marked failed with the reason, and nothing is lost or doubled.
+TEST_F(GatewayProcessTest, AServerKilledMidRunLosesNoWindowOfTheGateway) {
+  auto gateway = StartGateway();
+  const v1::Job started = Grow(60.0, 3);
+  WaitForTunedWindows(4);
+  comotd_->Signal(SIGKILL);
+  ASSERT_TRUE(comotd_->HasExited(5s));
+  StartComotd();
+  ASSERT_TRUE(gateway->WaitForOutput(std::regex(R"(registered spherobolt[^\n]*\n[\s\S]*registered spherobolt)"), 10s))
+      << gateway->err();
+  const v1::Job ended = WaitForJob(started.id(), 10s);
+  EXPECT_EQ(ended.state(), v1::Job::FAILED);
+  EXPECT_EQ(ended.message(), kInterruptedJobMessage);
+  // A new job on the restarted server runs on the reconnected gateway.
+  EXPECT_EQ(WaitForJob(Grow(15.0, 1).id(), 60s).state(), v1::Job::SUCCEEDED);
+  Stop(*gateway);
+  EXPECT_THAT(gateway->err(), HasSubstr("0 left in the spool"));
+  ExpectEveryWindowStoredOnce();
+}
+
+}  // namespace
+}  // namespace comot::server::testing
