@@ -16,6 +16,8 @@ namespace {
 constexpr std::size_t kSendBatch = 256;
 // How often the send loop looks for work it was not woken for (a lost notification costs this).
 constexpr std::chrono::milliseconds kSendPoll(100);
+// How long a stopping gateway waits for the acknowledgements of what it has sent.
+constexpr std::chrono::seconds kDrainTime(2);
 
 // Refusals a retry cannot fix: the server does not know the platform, the robots do not match it,
 // or the token is wrong. Everything else (UNAVAILABLE, a dropped stream) is worth reconnecting for.
@@ -36,7 +38,8 @@ GatewayRuntime::~GatewayRuntime() { Stop(); }
 void GatewayRuntime::Stop() {
   std::lock_guard lock(mutex_);
   stopping_ = true;
-  if (live_context_) live_context_->TryCancel();
+  // A registered connection drains first (ServeConnection); one still connecting is abandoned.
+  if (live_context_ && !connected_) live_context_->TryCancel();
   changed_.notify_all();
 }
 
@@ -123,14 +126,18 @@ void GatewayRuntime::ServeConnection(std::optional<grpc::Status>* refusal) {
 
   std::thread reader([this, &stream] { ReadMessages(*stream); });
   std::uint64_t sent_through = held;
+  std::optional<std::chrono::steady_clock::time_point> drain_until;
   while (SendPending(*stream, &sent_through)) {
+    if (drain_until && (spool_.size() == 0 || std::chrono::steady_clock::now() >= *drain_until)) break;
     std::unique_lock lock(mutex_);
-    // next_sequence_ − 1 is the last window spooled; the spool itself is not asked under this lock
-    // (its Append calls back into the runtime while holding its own).
+    // next_sequence_ − 1 is the last window spooled.
     changed_.wait_for(lock, kSendPoll, [&] {
-      return stopping_ || !connected_ || !results_.empty() || next_sequence_ - 1 > sent_through;
+      return (stopping_ && !drain_until) || !connected_ || !results_.empty() || next_sequence_ - 1 > sent_through;
     });
-    if (stopping_ || !connected_) break;
+    if (!connected_) break;
+    // Stopping: the run is cancelled; what was sent gets its acknowledgements, so a clean stop
+    // leaves the spool empty (and a server that does not answer in time leaves it on disk).
+    if (stopping_ && !drain_until) drain_until = std::chrono::steady_clock::now() + kDrainTime;
   }
   context.TryCancel();  // releases the reader
   reader.join();

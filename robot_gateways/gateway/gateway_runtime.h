@@ -62,7 +62,8 @@ class GatewayRuntime {
   // INVALID_ARGUMENT, UNAUTHENTICATED, PERMISSION_DENIED) as the status to exit with.
   grpc::Status Serve(GatewaySummary* summary);
 
-  // From any thread: ends Serve — the run in progress is cancelled, spooled windows stay spooled.
+  // From any thread: ends Serve — the run in progress is cancelled and reported, the windows sent
+  // get up to 2 s for their acknowledgements; whatever is left stays in the spool.
   void Stop();
 
  private:
