@@ -25,3 +25,10 @@ comot_warnings(transfer_bench)
 add_executable(server_bench server_bench.cc)
 target_link_libraries(server_bench PRIVATE comot_server comot_sphero CLI11::CLI11)
 comot_warnings(server_bench)
+
+if(COMOT_BUILD_GATEWAYS)
+  add_executable(gateway_bench gateway_bench.cc)
+  target_link_libraries(gateway_bench PRIVATE comot_server comot_gateway_runtime comot_pioneer_sim comot_bundled_data
+                        CLI11::CLI11)
+  comot_warnings(gateway_bench)
+endif()

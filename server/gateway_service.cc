@@ -1,6 +1,8 @@
 #include "server/gateway_service.h"
 
 #include <atomic>
+#include <condition_variable>
+#include <deque>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -21,6 +23,9 @@ using GatewayStream = grpc::ServerReaderWriter<v1::ServerMessage, v1::GatewayMes
 
 // How often the command sender looks whether the connection has ended while no command comes.
 constexpr std::chrono::milliseconds kCommandPoll(200);
+// Windows stored in one transaction at most, and messages read ahead of the store at most.
+constexpr size_t kMaxBatch = 256;
+constexpr size_t kMaxReceived = 1024;
 
 // One registered gateway's connection: the two directions of its stream and the windows of the run
 // it is doing.
@@ -56,22 +61,30 @@ class GatewayLink {
     if (!reading_done_) context_.TryCancel();
   }
 
-  // The reading thread: everything the gateway sends after its registration.
+  // The reading thread: everything the gateway sends after its registration, handed to the storing
+  // thread in arrival order.
   grpc::Status ReadUntilClosed() {
     grpc::Status status = grpc::Status::OK;
+    std::thread storer([this] { StoreReceived(); });
     for (v1::GatewayMessage message; stream_.Read(&message);) {
-      if (message.has_window()) {
-        OnWindow(*message.mutable_window());
-      } else if (message.has_run_result()) {
-        OnRunResult(message.run_result());
-      } else {
+      if (!message.has_window() && !message.has_run_result()) {
         status = grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
                               message.has_register_() ? "register may be sent only once, first"
                                                       : "empty GatewayMessage");
         break;
       }
+      std::unique_lock lock(received_mutex_);
+      // Bounded: a gateway faster than the store waits in gRPC's flow control, not in our memory.
+      received_changed_.wait(lock, [this] { return received_.size() < kMaxReceived; });
+      received_.push_back(std::move(message));
+      received_changed_.notify_all();
     }
-    reading_done_ = true;
+    {
+      std::lock_guard lock(received_mutex_);
+      reading_done_ = true;
+      received_changed_.notify_all();
+    }
+    storer.join();
     session_.Close();
     if (status.ok() && context_.IsCancelled()) return grpc::Status(grpc::StatusCode::CANCELLED, "connection ended");
     return status;
@@ -87,24 +100,60 @@ class GatewayLink {
     run_frames_ = 0;
   }
 
+  // The storing thread: windows that arrived together are stored in one transaction (a group
+  // commit — one fsync for the lot, so a gateway streaming at full speed is not held to the disk's
+  // fsync rate) and acknowledged; a RunResult is handled after the windows before it.
+  void StoreReceived() {
+    while (true) {
+      std::vector<v1::GatewayMessage> taken;
+      {
+        std::unique_lock lock(received_mutex_);
+        received_changed_.wait(lock, [this] { return reading_done_ || !received_.empty(); });
+        if (received_.empty()) return;
+        while (!received_.empty() && taken.size() < kMaxBatch) {
+          const bool result = received_.front().has_run_result();
+          if (result && !taken.empty()) break;
+          taken.push_back(std::move(received_.front()));
+          received_.pop_front();
+          if (result) break;
+        }
+        received_changed_.notify_all();
+      }
+      if (taken.front().has_run_result()) {
+        OnRunResult(taken.front().run_result());
+      } else {
+        OnWindows(taken);
+      }
+    }
+  }
+
   // A window that names no behaviour, or names the run's configuration by its parameters, belongs to
   // the run in progress, whose behaviour the server stored before sending it: filing it there keeps
   // the run's telemetry in one place, once.
-  void OnWindow(v1::TelemetryWindow& window) {
-    v1::ServerMessage message;
-    v1::WindowAck* ack = message.mutable_ack();
+  void OnWindows(std::vector<v1::GatewayMessage>& messages) {
     const std::string& gateway_id = session_.registration().gateway_id;
-    if (window.gateway_id() != gateway_id) {
-      RejectedAck(window, Status::InvalidArgument("gateway_id '" + window.gateway_id() +
-                                                  "' is not the id this connection registered, '" + gateway_id + "'"),
-                  ack);
-    } else {
-      if (std::optional<std::int64_t> run_behaviour = RunBehaviourOf(window)) window.set_behaviour_id(*run_behaviour);
-      if (std::optional<TelemetryWindowInput> stored = telemetry_.Acknowledge(window, ack)) {
-        KeepForRun(window.sequence(), std::move(stored->frames));
+    std::vector<v1::TelemetryWindow> windows;
+    std::vector<v1::ServerMessage> answers(messages.size());
+    std::vector<size_t> position;  // of each stored window among `messages`
+    for (size_t i = 0; i < messages.size(); ++i) {
+      v1::TelemetryWindow& window = *messages[i].mutable_window();
+      if (window.gateway_id() != gateway_id) {
+        RejectedAck(window, Status::InvalidArgument("gateway_id '" + window.gateway_id() +
+                                                    "' is not the id this connection registered, '" + gateway_id + "'"),
+                    answers[i].mutable_ack());
+        continue;
       }
+      if (std::optional<std::int64_t> run_behaviour = RunBehaviourOf(window)) window.set_behaviour_id(*run_behaviour);
+      windows.push_back(std::move(window));
+      position.push_back(i);
     }
-    Send(message);
+    std::vector<v1::WindowAck> acks;
+    std::vector<std::optional<TelemetryWindowInput>> stored = telemetry_.Acknowledge(windows, &acks);
+    for (size_t k = 0; k < windows.size(); ++k) {
+      *answers[position[k]].mutable_ack() = std::move(acks[k]);
+      if (stored[k]) KeepForRun(windows[k].sequence(), std::move(stored[k]->frames));
+    }
+    for (const v1::ServerMessage& answer : answers) Send(answer);
   }
 
   // The behaviour of the run in progress when `window` belongs to it (see OnWindow), else none.
@@ -168,6 +217,10 @@ class GatewayLink {
   TelemetryApi& telemetry_;
   std::mutex write_mutex_;  // acknowledgements and run jobs come from different threads
   std::atomic<bool> reading_done_{false};
+
+  std::mutex received_mutex_;
+  std::condition_variable received_changed_;
+  std::deque<v1::GatewayMessage> received_;  // read, not yet stored
 
   std::mutex run_mutex_;
   std::optional<std::string> run_id_;  // the run last sent, until its RunResult

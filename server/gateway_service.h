@@ -1,11 +1,12 @@
 // comot.v1.GatewayService over gRPC: the stream a gateway keeps open while it drives robots.
 //
 // The gateway registers (GatewayHub::Register) and is told the highest sequence the server holds of
-// it; from then on two threads share the stream. One sends the run jobs the core's GatewayHub hands
-// this session (a growth job asking for "this configuration for 60 s"); the other reads what the
-// gateway sends: telemetry windows, each stored by the TelemetryService's rules and acknowledged at
-// once, and the RunResult that ends a run, whereupon the run's windows — the sequences the result
-// names, as received on this connection — become the run's frames for the waiting job.
+// it; from then on three threads share the stream. One sends the run jobs the core's GatewayHub
+// hands this session (a growth job asking for "this configuration for 60 s"); one reads what the
+// gateway sends; one stores it in arrival order: telemetry windows by the TelemetryService's rules,
+// those that arrived together in one transaction (a group commit), each acknowledged as soon as it
+// is stored, and the RunResult that ends a run, whereupon the run's windows — the sequences the
+// result names, as received on this connection — become the run's frames for the waiting job.
 #pragma once
 
 #include "comot/v1/gateway.grpc.pb.h"

@@ -42,20 +42,29 @@ grpc::Status TelemetryApi::UploadWindow(const v1::TelemetryWindow& request, v1::
   return grpc::Status::OK;
 }
 
-std::optional<TelemetryWindowInput> TelemetryApi::Acknowledge(const v1::TelemetryWindow& window, v1::WindowAck* ack) {
-  Result<TelemetryWindowInput> input = WindowFromProto(window);
-  if (!input.ok()) {
-    ReportRefused(window);
-    RejectedAck(window, input.status(), ack);
-    return std::nullopt;
+std::vector<std::optional<TelemetryWindowInput>> TelemetryApi::Acknowledge(std::span<const v1::TelemetryWindow> windows,
+                                                                          std::vector<v1::WindowAck>* acks) {
+  std::vector<std::optional<TelemetryWindowInput>> stored(windows.size());
+  acks->assign(windows.size(), v1::WindowAck());
+  std::vector<TelemetryWindowInput> batch;
+  std::vector<size_t> position;  // of each batch entry among `windows`
+  for (size_t i = 0; i < windows.size(); ++i) {
+    Result<TelemetryWindowInput> input = WindowFromProto(windows[i]);
+    if (!input.ok()) {
+      ReportRefused(windows[i]);
+      RejectedAck(windows[i], input.status(), &(*acks)[i]);
+      continue;
+    }
+    batch.push_back(std::move(*input));
+    position.push_back(i);
   }
-  Result<WindowReceipt> receipt = core_.telemetry().IngestWindow(*input);
-  if (!receipt.ok()) {
-    RejectedAck(window, receipt.status(), ack);
-    return std::nullopt;
+  if (batch.empty()) return stored;
+  const std::vector<WindowReceipt> receipts = core_.telemetry().IngestBatch(batch);
+  for (size_t k = 0; k < receipts.size(); ++k) {
+    ToProto(receipts[k], &(*acks)[position[k]]);
+    if (receipts[k].outcome != WindowOutcome::kRejected) stored[position[k]] = std::move(batch[k]);
   }
-  ToProto(*receipt, ack);
-  return std::move(*input);
+  return stored;
 }
 
 void TelemetryApi::Upload::Add(const v1::TelemetryWindow& window) {

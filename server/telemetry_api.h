@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -26,9 +27,12 @@ class TelemetryApi {
   // A rejected window is the error status; a duplicate is OK with result DUPLICATE.
   grpc::Status UploadWindow(const v1::TelemetryWindow& request, v1::WindowAck* response);
 
-  // One window of a stream: the verdict is always an ack, never an error. Returns the window as the
-  // core holds it when it is stored (now or before), for a caller that needs its frames.
-  std::optional<TelemetryWindowInput> Acknowledge(const v1::TelemetryWindow& window, v1::WindowAck* ack);
+  // Windows of a stream that arrived together, stored in one transaction (a group commit: one fsync
+  // for all of them, not one each): one ack per window, always a verdict, never an error. Returns
+  // each window as the core holds it when it is stored (now or before), for a caller that needs
+  // its frames.
+  std::vector<std::optional<TelemetryWindowInput>> Acknowledge(std::span<const v1::TelemetryWindow> windows,
+                                                               std::vector<v1::WindowAck>* acks);
 
   // The windows of one Upload stream, judged each on its own and stored in batches as they arrive
   // (one transaction per batch: far fewer fsyncs than one per window, and bounded memory however long

@@ -43,6 +43,11 @@ void GatewayRuntime::Stop() {
   changed_.notify_all();
 }
 
+GatewaySummary GatewayRuntime::Progress() {
+  std::lock_guard lock(mutex_);
+  return summary_;
+}
+
 grpc::Status GatewayRuntime::Serve(GatewaySummary* summary) {
   std::thread runner([this] { RunJobs(); });
   std::mt19937_64 jitter(options_.jitter_seed);
@@ -157,13 +162,15 @@ void GatewayRuntime::ServeConnection(std::optional<grpc::Status>* refusal) {
 }
 
 bool GatewayRuntime::SendPending(Stream& stream, std::uint64_t* sent_through) {
-  for (const v1::TelemetryWindow& window : spool_.After(*sent_through, kSendBatch)) {
-    v1::GatewayMessage message;
-    *message.mutable_window() = window;
-    if (!stream.Write(message)) return false;
-    *sent_through = window.sequence();
+  for (std::vector<v1::TelemetryWindow> batch; !(batch = spool_.After(*sent_through, kSendBatch)).empty();) {
+    for (v1::TelemetryWindow& window : batch) {
+      v1::GatewayMessage message;
+      *message.mutable_window() = std::move(window);
+      if (!stream.Write(message)) return false;
+      *sent_through = message.window().sequence();
+    }
     std::lock_guard lock(mutex_);
-    ++summary_.windows_sent;
+    summary_.windows_sent += batch.size();
   }
   // A run's result follows its last window, so the server has every window the result names.
   while (true) {

@@ -62,6 +62,9 @@ class GatewayRuntime {
   // INVALID_ARGUMENT, UNAUTHENTICATED, PERMISSION_DENIED) as the status to exit with.
   grpc::Status Serve(GatewaySummary* summary);
 
+  // What the gateway has done so far (spooled_at_exit stays 0 until Serve returns).
+  GatewaySummary Progress();
+
   // From any thread: ends Serve — the run in progress is cancelled and reported, the windows sent
   // get up to 2 s for their acknowledgements; whatever is left stays in the spool.
   void Stop();
