@@ -11,8 +11,6 @@
 //    however long the outage lasts.
 // Client and server share the machine's cores, so every figure is a lower bound.
 //   gateway_bench [--windows 20000] [--max-spooled 4096] [--reconnects 5] [--memory-spool]
-#include <netinet/in.h>
-#include <sys/socket.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -26,6 +24,7 @@
 #include <CLI/CLI.hpp>
 #include <grpcpp/grpcpp.h>
 
+#include "bench/process_memory.h"
 #include "comot/v1/library.grpc.pb.h"
 #include "comot/v1/telemetry.grpc.pb.h"
 #include "contract/types_conversion.h"
@@ -34,6 +33,7 @@
 #include "robot_gateways/gateway/gateway_runtime.h"
 #include "robot_gateways/pioneer_sim/pioneer_swarm.h"
 #include "server/comotd.h"
+#include "server/loopback_port.h"
 
 namespace {
 
@@ -43,26 +43,6 @@ using Clock = std::chrono::steady_clock;
 constexpr const char* kToken = "gateway-bench-token";
 
 double SecondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-double RssMiB() {
-  std::ifstream status("/proc/self/status");
-  for (std::string line; std::getline(status, line);) {
-    if (line.rfind("VmRSS:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
-  }
-  return 0.0;
-}
-
-int FreePort() {
-  const int s = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in address{};
-  address.sin_family = AF_INET;
-  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  socklen_t length = sizeof address;
-  ::bind(s, reinterpret_cast<sockaddr*>(&address), sizeof address);
-  ::getsockname(s, reinterpret_cast<sockaddr*>(&address), &length);
-  ::close(s);
-  return ntohs(address.sin_port);
-}
 
 // The id under which the server stores Pioneer preset PR1.
 std::int64_t Pr1BehaviourId(const contract::ClientChannel& channel) {
@@ -140,7 +120,7 @@ int main(int argc, char** argv) {
   std::ofstream(dir / "token") << kToken << "\n";
   std::filesystem::permissions(dir / "token", std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
   server::ServerOptions options;
-  options.grpc_listen = "127.0.0.1:" + std::to_string(FreePort());
+  options.grpc_listen = "127.0.0.1:" + std::to_string(testing::FreeLoopbackPort());
   options.http_listen = "127.0.0.1:0";
   options.db_path = (dir / "comot.db").string();
   options.token_file = (dir / "token").string();
@@ -219,11 +199,11 @@ int main(int argc, char** argv) {
   // Memory while the server is down: the producer runs into the spool's bound and waits there.
   comotd->Shutdown(std::chrono::seconds(5));
   comotd.reset();
-  const double rss_before = RssMiB();
+  const double rss_before = bench::RssMiB();
   const auto give_up_at = Clock::now() + std::chrono::seconds(3);
   const std::uint64_t first = (*spool)->last_sequence();
   Produce(**spool, window, 10 * max_spooled, [&] { return Clock::now() >= give_up_at; });
-  const double rss_after = RssMiB();
+  const double rss_after = bench::RssMiB();
   std::printf("server down: the producer appended %llu windows, then waited at the spool's bound until it gave up "
               "after 3 s; %zu windows (%.1f MiB) held; RSS %.1f -> %.1f MiB: bounded by --max-spooled x window size "
               "however long the outage\n",

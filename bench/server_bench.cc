@@ -30,6 +30,7 @@
 #include <CLI/CLI.hpp>
 #include <grpcpp/grpcpp.h>
 
+#include "bench/process_memory.h"
 #include "engine/common/quantile.h"
 #include "comot/v1/library.grpc.pb.h"
 #include "comot/v1/telemetry.grpc.pb.h"
@@ -51,14 +52,6 @@ constexpr const char* kToken = "server-bench-token";
 constexpr int kWindowsPerStream = 200;  // then the stream closes and the next one opens, as gateways reconnect
 
 double SecondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-double RssMiB() {
-  std::ifstream status("/proc/self/status");
-  for (std::string line; std::getline(status, line);) {
-    if (line.rfind("VmRSS:", 0) == 0) return std::stod(line.substr(6)) / 1024.0;
-  }
-  return 0.0;
-}
 
 std::unique_ptr<grpc::ClientContext> Context() {
   auto context = std::make_unique<grpc::ClientContext>();
@@ -320,9 +313,9 @@ int main(int argc, char** argv) {
 
   const v1::TelemetryWindow templ = PioneerWindow(FindBehaviour(*library, "pioneer3dx", "PR1").id(), window_frames);
   Ingest(channel, templ, ingest_streams, 2.0, "warmup");
-  const double rss_before = RssMiB();
+  const double rss_before = bench::RssMiB();
   const IngestResult ingest = Ingest(channel, templ, ingest_streams, ingest_seconds, "sustained");
-  const double rss_after = RssMiB();
+  const double rss_after = bench::RssMiB();
   // Absolute rates differ 2–3x between machines of the same kind, mostly in how fast the disk syncs
   // and the core runs SQLite. SQLite inserting the same windows on the same file system with the same
   // pragmas is bound by the same two, so the ingest over it is largely machine-independent. Upload

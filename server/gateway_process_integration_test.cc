@@ -3,9 +3,6 @@
 // swarm; a gateway killed with SIGKILL while the server had not acknowledged its last windows, and
 // a server killed with SIGKILL in the middle of a run, both end with every window of the gateway
 // stored exactly once: sequences 1…N, none twice, none missing.
-#include <netinet/in.h>
-#include <sys/socket.h>
-
 #include <csignal>
 #include <regex>
 #include <set>
@@ -16,6 +13,7 @@
 
 #include "server/child_process.h"
 #include "server/comotd_test_support.h"
+#include "server/loopback_port.h"
 #include "storage/store.h"
 
 namespace comot::server::testing {
@@ -27,20 +25,6 @@ using namespace std::chrono_literals;
 
 constexpr char kGatewayId[] = "sphero-lab";
 
-// A loopback port nobody listens on now, so a restarted comotd can take the address its gateway
-// keeps reconnecting to.
-int FreePort() {
-  const int s = ::socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in address{};
-  address.sin_family = AF_INET;
-  address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  socklen_t length = sizeof address;
-  ::bind(s, reinterpret_cast<sockaddr*>(&address), sizeof address);
-  ::getsockname(s, reinterpret_cast<sockaddr*>(&address), &length);
-  ::close(s);
-  return ntohs(address.sin_port);
-}
-
 // The fixture's helpers (uploads, behaviours) talk to comotd the process, not an in-process server.
 class GatewayProcessTest : public ComotdTest {
  protected:
@@ -49,7 +33,7 @@ class GatewayProcessTest : public ComotdTest {
     std::ofstream(token_file_) << kToken << "\n";
     std::filesystem::permissions(token_file_, std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
     std::filesystem::create_directories(dir_.path() / "var");
-    address_ = "127.0.0.1:" + std::to_string(FreePort());
+    address_ = "127.0.0.1:" + std::to_string(::comot::testing::FreeLoopbackPort());
     StartComotd();
     ASSERT_EQ(UploadPresetWindows(v1::LABEL_RANDOM).accepted(), 6u);  // where growth starts
   }
@@ -126,6 +110,14 @@ class GatewayProcessTest : public ComotdTest {
     EXPECT_EQ(process.exit_code(), 0) << process.err();
   }
 
+  // A clean stop leaves the gateway's spool empty; then comotd stops and the database holds every
+  // window of the gateway once.
+  void StopAndExpectNothingLost(ChildProcess& gateway) {
+    Stop(gateway);
+    EXPECT_THAT(gateway.err(), HasSubstr("0 left in the spool"));
+    ExpectEveryWindowStoredOnce();
+  }
+
   // Stops comotd and reads the gateway's windows from the database: every sequence 1…N once.
   void ExpectEveryWindowStoredOnce() {
     channel_.reset();
@@ -157,10 +149,9 @@ TEST_F(GatewayProcessTest, AGrowthJobRunsOnTheGatewayProcess) {
   const v1::Job done = WaitForJob(Grow(15.0, 2).id(), 60s);
   EXPECT_EQ(done.state(), v1::Job::SUCCEEDED) << done.message();
   EXPECT_GT(TunedWindows(), 0u);
-  Stop(*gateway);
+  StopAndExpectNothingLost(*gateway);
   EXPECT_THAT(gateway->err(), HasSubstr("0 failed"));
-  EXPECT_THAT(gateway->err(), HasSubstr("0 rejected; 0 left in the spool"));
-  ExpectEveryWindowStoredOnce();
+  EXPECT_THAT(gateway->err(), HasSubstr("0 rejected;"));
 }
 
 // The server is frozen (SIGSTOP) so the gateway's last windows go unacknowledged, then the gateway
@@ -186,9 +177,7 @@ TEST_F(GatewayProcessTest, AGatewayKilledWithUnacknowledgedWindowsResendsThemFro
   } else {
     EXPECT_EQ(ended.state(), v1::Job::SUCCEEDED) << ended.message();
   }
-  Stop(*gateway);
-  EXPECT_THAT(gateway->err(), HasSubstr("0 left in the spool"));
-  ExpectEveryWindowStoredOnce();
+  StopAndExpectNothingLost(*gateway);
 }
 
 // kill -9 of comotd mid-run and a restart on the same database and address: the gateway reconnects
@@ -207,9 +196,7 @@ TEST_F(GatewayProcessTest, AServerKilledMidRunLosesNoWindowOfTheGateway) {
   EXPECT_EQ(ended.message(), kInterruptedJobMessage);
   // A new job on the restarted server runs on the reconnected gateway.
   EXPECT_EQ(WaitForJob(Grow(15.0, 1).id(), 60s).state(), v1::Job::SUCCEEDED);
-  Stop(*gateway);
-  EXPECT_THAT(gateway->err(), HasSubstr("0 left in the spool"));
-  ExpectEveryWindowStoredOnce();
+  StopAndExpectNothingLost(*gateway);
 }
 
 }  // namespace
