@@ -180,6 +180,28 @@ TEST_F(GatewayProcessTest, AGatewayKilledWithUnacknowledgedWindowsResendsThemFro
   StopAndExpectNothingLost(*gateway);
 }
 
+// SIGTERM while the server does not answer (frozen with SIGSTOP): the gateway waits for the
+// acknowledgements for a bounded time, then exits cleanly and keeps the rest in its spool.
+TEST_F(GatewayProcessTest, AGatewayStopsWithinSecondsWhenTheServerDoesNotAnswer) {
+  auto gateway = StartGateway();
+  Grow(60.0, 3);
+  WaitForTunedWindows(4);
+  comotd_->Signal(SIGSTOP);
+  std::this_thread::sleep_for(300ms);
+  const auto stopping = std::chrono::steady_clock::now();
+  gateway->Signal(SIGTERM);
+  const bool exited = gateway->HasExited(10s);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - stopping).count();
+  comotd_->Signal(SIGCONT);
+  ASSERT_TRUE(exited);
+  EXPECT_EQ(gateway->exit_code(), 0) << gateway->err();
+  EXPECT_LT(seconds, 4.0);
+  const std::optional<std::vector<std::string>> left =
+      gateway->WaitForOutput(std::regex(R"((\d+) left in the spool)"), 1s);
+  ASSERT_TRUE(left) << gateway->err();
+  EXPECT_GT(std::stoi((*left)[1]), 0);
+}
+
 // kill -9 of comotd mid-run and a restart on the same database and address: the gateway reconnects
 // by itself, the interrupted job is marked failed with the reason, and nothing is lost or doubled.
 TEST_F(GatewayProcessTest, AServerKilledMidRunLosesNoWindowOfTheGateway) {

@@ -50,11 +50,18 @@ GatewaySummary GatewayRuntime::Progress() {
 
 grpc::Status GatewayRuntime::Serve(GatewaySummary* summary) {
   std::thread runner([this] { RunJobs(); });
+  // A drain blocked in Write (a server that stopped reading) must not hold the stop forever.
+  std::thread watchdog([this] {
+    std::unique_lock lock(mutex_);
+    changed_.wait(lock, [this] { return stopping_; });
+    if (changed_.wait_for(lock, kDrainTime + std::chrono::milliseconds(500), [this] { return served_; })) return;
+    if (live_context_) live_context_->TryCancel();
+  });
   std::mt19937_64 jitter(options_.jitter_seed);
   std::chrono::milliseconds backoff = options_.first_backoff;
   grpc::Status outcome = grpc::Status::OK;
   while (true) {
-    const int registered_before = summary_.connections;
+    const int registered_before = Progress().connections;
     std::optional<grpc::Status> refusal;
     ServeConnection(&refusal);
     if (refusal) {
@@ -73,6 +80,13 @@ grpc::Status GatewayRuntime::Serve(GatewaySummary* summary) {
     backoff = std::min(options_.max_backoff, backoff * 2);
   }
   runner.join();
+  {
+    std::lock_guard lock(mutex_);
+    stopping_ = true;  // also when the loop ended by a refusal
+    served_ = true;
+    changed_.notify_all();
+  }
+  watchdog.join();
   const std::size_t spooled = spool_.size();
   std::lock_guard lock(mutex_);
   summary_.spooled_at_exit = spooled;

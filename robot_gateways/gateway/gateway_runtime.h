@@ -89,6 +89,7 @@ class GatewayRuntime {
   std::mutex mutex_;
   std::condition_variable changed_;
   bool stopping_ = false;
+  bool served_ = false;  // Serve has finished
   bool connected_ = false;
   std::deque<v1::RunJob> jobs_;                 // received, not started
   std::optional<std::string> current_run_;      // the run on the robots
