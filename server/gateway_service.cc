@@ -156,7 +156,7 @@ class GatewayLink {
     for (const v1::ServerMessage& answer : answers) Send(answer);
   }
 
-  // The behaviour of the run in progress when `window` belongs to it (see OnWindow), else none.
+  // The behaviour of the run in progress when `window` belongs to it (see OnWindows), else none.
   std::optional<std::int64_t> RunBehaviourOf(const v1::TelemetryWindow& window) {
     std::lock_guard lock(run_mutex_);
     if (!run_id_ || run_behaviour_id_ == 0) return std::nullopt;
