@@ -1,6 +1,6 @@
-// comot-gateway and comotd as a lab runs them — two processes on loopback, a real SQLite file —
-// and killed as a lab loses them. A growth job's runs go to the gateway driving the simulated Sphero
-// swarm; a gateway killed with SIGKILL while the server had not acknowledged its last windows, and
+// comot-gateway and comotd as a lab runs them — processes on loopback, a real SQLite file — and
+// killed as a lab loses them. Growth jobs' runs go to gateways driving the simulated Sphero swarm and
+// the Bullet Pioneer swarm; a gateway killed with SIGKILL while the server had not acknowledged its last windows, and
 // a server killed with SIGKILL in the middle of a run, both end with every window of the gateway
 // stored exactly once: sequences 1…N, none twice, none missing.
 #include <csignal>
@@ -50,20 +50,24 @@ class GatewayProcessTest : public ComotdTest {
     jobs_ = v1::JobService::NewStub(channel_);
   }
 
-  // The gateway as a lab starts it: the simulated swarm 40 × real time, its spool in the test's directory.
-  std::unique_ptr<ChildProcess> StartGateway() {
+  // The gateway as a lab starts it: the simulated swarm 40 × real time, its spool in the test's
+  // directory (the simulated Sphero unless another platform is named).
+  std::unique_ptr<ChildProcess> StartGateway(const std::string& platform = "spherobolt-sim",
+                                             const std::string& gateway_id = kGatewayId) {
     auto gateway = std::make_unique<ChildProcess>(
-        COMOT_GATEWAY_BINARY, dir_.path(), "gateway",
-        std::vector<std::string>{"--platform", "spherobolt-sim", "--server", address_, "--gateway-id", kGatewayId,
+        COMOT_GATEWAY_BINARY, dir_.path(), gateway_id,
+        std::vector<std::string>{"--platform", platform, "--server", address_, "--gateway-id", gateway_id,
                                  "--token-file", token_file_.string(), "--speed", "40", "--spool",
-                                 (dir_.path() / "gateway.spool").string()});
-    EXPECT_TRUE(gateway->WaitForOutput(std::regex("registered spherobolt"), 10s)) << gateway->err();
+                                 (dir_.path() / (gateway_id + ".spool")).string()});
+    EXPECT_TRUE(gateway->WaitForOutput(std::regex("registered "), 10s)) << gateway->err();
     return gateway;
   }
 
-  v1::Job Grow(double run_seconds, std::uint32_t max_steps) {
+  v1::Job Grow(double run_seconds, std::uint32_t max_steps, std::string_view platform = kSphero,
+               std::uint32_t initial_random_behaviours = 0) {
     v1::GrowLibraryRequest request;
-    request.set_platform(std::string(kSphero));
+    request.set_platform(std::string(platform));
+    request.set_initial_random_behaviours(initial_random_behaviours);
     request.set_run_seconds(run_seconds);
     request.set_max_steps(max_steps);
     request.set_tune_budget(2);
@@ -115,29 +119,33 @@ class GatewayProcessTest : public ComotdTest {
   void StopAndExpectNothingLost(ChildProcess& gateway) {
     Stop(gateway);
     EXPECT_THAT(gateway.err(), HasSubstr("0 left in the spool"));
-    ExpectEveryWindowStoredOnce();
+    StopComotd();
+    ExpectEveryWindowStoredOnce(kSphero, kGatewayId);
   }
 
-  // Stops comotd and reads the gateway's windows from the database: every sequence 1…N once.
-  void ExpectEveryWindowStoredOnce() {
+  void StopComotd() {
     channel_.reset();
     library_.reset();
     telemetry_.reset();
     jobs_.reset();
     Stop(*comotd_);
+  }
+
+  // Reads a gateway's windows from the database of the stopped comotd: every sequence 1…N once.
+  void ExpectEveryWindowStoredOnce(std::string_view platform, const std::string& gateway_id) {
     Result<std::unique_ptr<Store>> store = Store::Open(Options().db_path);
     ASSERT_TRUE(store.ok()) << store.status().message();
-    auto windows = (*store)->ListWindows(kSphero);
+    auto windows = (*store)->ListWindows(platform);
     ASSERT_TRUE(windows.ok()) << windows.status().message();
     std::vector<std::int64_t> sequences;
     for (const auto& w : *windows) {
-      if (w.gateway_id == kGatewayId) sequences.push_back(w.sequence);
+      if (w.gateway_id == gateway_id) sequences.push_back(w.sequence);
     }
-    ASSERT_FALSE(sequences.empty());
+    ASSERT_FALSE(sequences.empty()) << gateway_id;
     const std::set<std::int64_t> unique(sequences.begin(), sequences.end());
-    EXPECT_EQ(unique.size(), sequences.size()) << "a window stored twice";
+    EXPECT_EQ(unique.size(), sequences.size()) << "a window of " << gateway_id << " stored twice";
     EXPECT_EQ(*unique.begin(), 1);
-    EXPECT_EQ(*unique.rbegin(), static_cast<std::int64_t>(unique.size())) << "a window missing";
+    EXPECT_EQ(*unique.rbegin(), static_cast<std::int64_t>(unique.size())) << "a window of " << gateway_id << " missing";
   }
 
   std::string address_;
@@ -152,6 +160,25 @@ TEST_F(GatewayProcessTest, AGrowthJobRunsOnTheGatewayProcess) {
   StopAndExpectNothingLost(*gateway);
   EXPECT_THAT(gateway->err(), HasSubstr("0 failed"));
   EXPECT_THAT(gateway->err(), HasSubstr("0 rejected;"));
+}
+
+// Two gateways at once — the Bullet Pioneer swarm and the simulated Sphero — each serving its
+// platform's growth job; the Pioneer's starts from nothing (configurations drawn within its bounds).
+TEST_F(GatewayProcessTest, APioneerAndASpheroGatewayServeTheirPlatformsGrowthAtOnce) {
+  auto sphero = StartGateway();
+  auto pioneer = StartGateway("pioneer3dx", "pioneer-lab");
+  const v1::Job sphero_job = Grow(15.0, 2);
+  const v1::Job pioneer_job = Grow(15.0, 1, "pioneer3dx", 2);
+  EXPECT_EQ(WaitForJob(sphero_job.id(), 120s).state(), v1::Job::SUCCEEDED);
+  const v1::Job pioneer_done = WaitForJob(pioneer_job.id(), 120s);
+  EXPECT_EQ(pioneer_done.state(), v1::Job::SUCCEEDED) << pioneer_done.message();
+  Stop(*sphero);
+  Stop(*pioneer);
+  EXPECT_THAT(pioneer->err(), HasSubstr("registered pioneer3dx (8 robots)"));
+  EXPECT_THAT(pioneer->err(), HasSubstr("0 failed"));
+  StopComotd();
+  ExpectEveryWindowStoredOnce(kSphero, kGatewayId);
+  ExpectEveryWindowStoredOnce("pioneer3dx", "pioneer-lab");
 }
 
 // The server is frozen (SIGSTOP) so the gateway's last windows go unacknowledged, then the gateway
