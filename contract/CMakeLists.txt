@@ -6,6 +6,7 @@ add_library(comot_contract STATIC
   client_channel.cc
   proto_json.cc
   status_codes.cc
+  token_file.cc
   types_conversion.cc
 )
 target_include_directories(comot_contract PUBLIC ${PROJECT_SOURCE_DIR})

@@ -15,7 +15,7 @@ namespace comot::contract {
 struct ChannelOptions {
   std::string address = "127.0.0.1:50051";  // HOST:PORT of comotd's gRPC listener
   std::string token;                        // used when token_file is empty
-  std::string token_file;                   // the token, surrounding blanks ignored
+  std::string token_file;                   // read by contract/token_file.h
   std::string tls_ca_file;                  // PEM CA to trust; empty: plain text
 };
 

@@ -4,10 +4,10 @@
 
 #include <cctype>
 #include <cstdlib>
-#include <fstream>
-#include <sstream>
 
 #include <spdlog/spdlog.h>
+
+#include "contract/token_file.h"
 
 namespace comot::server {
 namespace {
@@ -39,17 +39,13 @@ Result<Authenticator> Authenticator::Load(const std::string& token_file, bool al
     const char* env = std::getenv("COMOT_TOKEN");
     return Authenticator(env == nullptr ? "" : std::string(Trim(env)), allow_anonymous_reads);
   }
-  std::ifstream in(token_file, std::ios::binary);
-  if (!in) return Status::InvalidArgument("cannot read token file " + token_file);
-  std::ostringstream contents;
-  contents << in.rdbuf();
-  const std::string_view token = Trim(contents.view());
-  if (token.empty()) return Status::InvalidArgument("token file " + token_file + " is empty");
+  Result<std::string> token = contract::ReadTokenFile(token_file);
+  if (!token.ok()) return token.status();
   struct stat info {};
   if (::stat(token_file.c_str(), &info) == 0 && (info.st_mode & (S_IRWXG | S_IRWXO)) != 0) {
     spdlog::warn("token file {} is accessible to other users; chmod 600 it", token_file);
   }
-  return Authenticator(std::string(token), allow_anonymous_reads);
+  return Authenticator(std::move(*token), allow_anonymous_reads);
 }
 
 grpc::Status Authenticator::Check(Access access, std::string_view authorization) const {

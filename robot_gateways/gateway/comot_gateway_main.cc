@@ -8,6 +8,7 @@
 // Exit status: 0 after SIGINT/SIGTERM, 2 for bad flags, and the contract's per-class status when
 // the server refuses the registration (contract/status_codes.h: 3 unknown platform, 4 robot count,
 // 5 token), 1 for anything else.
+#include <atomic>
 #include <csignal>
 #include <cmath>
 #include <iostream>
@@ -97,16 +98,21 @@ int Run(const Flags& f, const sigset_t& stop_signals) {
   options.software = "comot-gateway/0.1 " + (*platform)->name;
   options.pacing.speed = *speed;
   GatewayRuntime runtime(*swarm, std::move(*channel), **spool, options);
+  // Polls, so it also ends when Serve ends by itself (a refused registration).
+  std::atomic<bool> served{false};
   std::thread signal_waiter([&] {
-    int signal = 0;
-    sigwait(&stop_signals, &signal);
-    if (signal != 0) spdlog::info("gateway {}: signal {}, stopping", f.gateway_id, signal);
-    runtime.Stop();
+    const timespec poll{.tv_sec = 0, .tv_nsec = 100'000'000};
+    while (!served) {
+      if (const int signal = sigtimedwait(&stop_signals, nullptr, &poll); signal > 0) {
+        spdlog::info("gateway {}: signal {}, stopping", f.gateway_id, signal);
+        runtime.Stop();
+        return;
+      }
+    }
   });
   GatewaySummary summary;
   const grpc::Status status = runtime.Serve(&summary);
-  // Wakes the waiter when Serve ended by itself (a refused registration).
-  pthread_kill(signal_waiter.native_handle(), SIGTERM);
+  served = true;
   signal_waiter.join();
   spdlog::info("gateway {}: {} connection(s); runs {} completed, {} cancelled, {} failed; windows {} produced, {} sent, "
                "acknowledged {} accepted / {} duplicate / {} rejected; {} left in the spool",

@@ -30,8 +30,7 @@ bool Fatal(grpc::StatusCode code) {
 
 GatewayRuntime::GatewayRuntime(SwarmPlatform& swarm, contract::ClientChannel channel, WindowSpool& spool,
                                GatewayOptions options)
-    : swarm_(swarm), channel_(std::move(channel)), spool_(spool), options_(std::move(options)),
-      next_sequence_(spool.last_sequence() + 1) {}
+    : swarm_(swarm), channel_(std::move(channel)), spool_(spool), options_(std::move(options)) {}
 
 GatewayRuntime::~GatewayRuntime() { Stop(); }
 
@@ -72,7 +71,7 @@ grpc::Status GatewayRuntime::Serve(GatewaySummary* summary) {
     std::unique_lock lock(mutex_);
     if (stopping_) break;
     if (summary_.connections > registered_before) backoff = options_.first_backoff;
-    // Full jitter in [backoff/2, backoff]: gateways that lost the same server do not return in step.
+    // Jitter in [backoff/2, backoff]: gateways that lost the same server do not return in step.
     std::uniform_int_distribution<long> spread(backoff.count() / 2, backoff.count());
     const std::chrono::milliseconds delay(spread(jitter));
     changed_.wait_for(lock, delay, [this] { return stopping_; });
@@ -82,7 +81,6 @@ grpc::Status GatewayRuntime::Serve(GatewaySummary* summary) {
   runner.join();
   {
     std::lock_guard lock(mutex_);
-    stopping_ = true;  // also when the loop ended by a refusal
     served_ = true;
     changed_.notify_all();
   }
@@ -136,7 +134,6 @@ void GatewayRuntime::ServeConnection(std::optional<grpc::Status>* refusal) {
   spool_.AcknowledgeThrough(held);
   {
     std::lock_guard lock(mutex_);
-    next_sequence_ = std::max(next_sequence_, held + 1);
     connected_ = true;
     ++summary_.connections;
   }
@@ -149,9 +146,8 @@ void GatewayRuntime::ServeConnection(std::optional<grpc::Status>* refusal) {
   while (SendPending(*stream, &sent_through)) {
     if (drain_until && (spool_.size() == 0 || std::chrono::steady_clock::now() >= *drain_until)) break;
     std::unique_lock lock(mutex_);
-    // next_sequence_ − 1 is the last window spooled.
     changed_.wait_for(lock, kSendPoll, [&] {
-      return (stopping_ && !drain_until) || !connected_ || !results_.empty() || next_sequence_ - 1 > sent_through;
+      return (stopping_ && !drain_until) || !connected_ || !results_.empty() || spool_.last_sequence() > sent_through;
     });
     if (!connected_) break;
     // Stopping: the run is cancelled; what was sent gets its acknowledgements, so a clean stop
@@ -252,11 +248,8 @@ void GatewayRuntime::RunJobs() {
     }
     spdlog::info("gateway {}: run {} for {} s", options_.gateway_id, job.run_id(), job.seconds());
     std::uint64_t first = 0, last = 0;
-    const auto cancelled = [this] {
-      std::lock_guard lock(mutex_);
-      return stopping_ || cancel_current_;
-    };
-    const RunReport report = ExecuteRun(swarm_, job, options_.pacing, cancelled, [&](std::vector<TrajectoryFrame> frames) {
+    const RunReport report = ExecuteRun(swarm_, job, options_.pacing, [this] { return RunShouldStop(); },
+                                        [&](std::vector<TrajectoryFrame> frames) {
       return KeepWindow(job, std::move(frames), &first, &last);
     });
     v1::GatewayMessage message;
@@ -280,6 +273,11 @@ void GatewayRuntime::RunJobs() {
   }
 }
 
+bool GatewayRuntime::RunShouldStop() {
+  std::lock_guard lock(mutex_);
+  return stopping_ || cancel_current_;
+}
+
 Status GatewayRuntime::KeepWindow(const v1::RunJob& job, std::vector<TrajectoryFrame> frames, std::uint64_t* first,
                                   std::uint64_t* last) {
   v1::TelemetryWindow window;
@@ -288,22 +286,15 @@ Status GatewayRuntime::KeepWindow(const v1::RunJob& job, std::vector<TrajectoryF
   // The server stored the run's behaviour before sending the job: the windows are filed under it.
   if (job.behaviour_id() != 0) window.set_behaviour_id(job.behaviour_id());
   for (const TrajectoryFrame& frame : frames) contract::ToProto(frame, window.add_frames());
-  std::uint64_t sequence;
-  {
-    std::lock_guard lock(mutex_);
-    sequence = next_sequence_;
-  }
+  // The spool's mark is above every sequence spooled or held by the server (Registered raises it).
+  const std::uint64_t sequence = spool_.last_sequence() + 1;
   window.set_sequence(sequence);
   // Blocks while the spool is full: flow control. Gives up when the run is cancelled or the gateway stops.
-  Status kept = spool_.Append(window, [this] {
-    std::lock_guard lock(mutex_);
-    return stopping_ || cancel_current_;
-  });
+  Status kept = spool_.Append(window, [this] { return RunShouldStop(); });
   if (!kept.ok()) return kept;
   if (*first == 0) *first = sequence;
   *last = sequence;
   std::lock_guard lock(mutex_);
-  next_sequence_ = std::max(next_sequence_, sequence + 1);
   ++summary_.windows_produced;
   changed_.notify_all();
   return Status::Ok();

@@ -73,6 +73,7 @@ class GatewayRuntime {
   using Stream = grpc::ClientReaderWriter<v1::GatewayMessage, v1::ServerMessage>;
 
   void RunJobs();
+  bool RunShouldStop();  // the run on the robots is cancelled, or the gateway is stopping
   Status KeepWindow(const v1::RunJob& job, std::vector<TrajectoryFrame> frames, std::uint64_t* first,
                     std::uint64_t* last);
   // One connection, from Connect to its end; fills `refusal` when the server refused to register.
@@ -95,7 +96,6 @@ class GatewayRuntime {
   std::optional<std::string> current_run_;      // the run on the robots
   bool cancel_current_ = false;
   std::deque<v1::GatewayMessage> results_;      // RunResults waiting for their windows to be sent
-  std::uint64_t next_sequence_ = 1;
   grpc::ClientContext* live_context_ = nullptr;  // the open stream's, to cancel it on Stop
   GatewaySummary summary_;
 };

@@ -50,10 +50,9 @@ RunReport ExecuteRun(SwarmPlatform& swarm, const v1::RunJob& job, const RunPacin
     report.robot_seconds = (tick + 1) * platform.tick_seconds;
     if (static_cast<int>(window.size()) >= window_ticks || tick + 1 == ticks) {
       if (Status kept = sink(std::move(window)); !kept.ok()) {
-        RunReport failed = Failed(kept.message());
-        failed.robot_seconds = report.robot_seconds;
-        failed.windows = report.windows;
-        return failed;
+        report.outcome = v1::RunResult::FAILED;
+        report.message = kept.message();
+        return report;
       }
       window.clear();
       ++report.windows;
