@@ -1,5 +1,7 @@
 #include "server/gateway_conversion.h"
 
+#include <limits>
+
 #include "server/types_conversion.h"
 
 namespace comot::server {
@@ -12,6 +14,27 @@ constexpr std::uint32_t kWindowTicks = 10;
 GatewayRegistration RegistrationFromProto(const v1::Register& registration) {
   return {registration.gateway_id(), registration.platform(), SaturatedInt(registration.robots()),
           registration.arena_width(), registration.arena_height()};
+}
+
+GatewayRunResult RunResultFromProto(const v1::RunResult& result) {
+  auto sequence = [](std::uint64_t value) {
+    return value > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()) ? std::int64_t{0}
+                                                                                        : static_cast<std::int64_t>(value);
+  };
+  GatewayRunResult out;
+  out.run_id = result.run_id();
+  switch (result.outcome()) {
+    case v1::RunResult::COMPLETED: out.outcome = GatewayRunResult::Outcome::kCompleted; break;
+    case v1::RunResult::CANCELLED: out.outcome = GatewayRunResult::Outcome::kCancelled; break;
+    default: out.outcome = GatewayRunResult::Outcome::kFailed; break;
+  }
+  out.message = result.outcome() == v1::RunResult::FAILED ? result.message()
+                : result.outcome() == v1::RunResult::OUTCOME_UNSPECIFIED
+                    ? "the gateway reported no outcome"
+                    : "";
+  out.first_sequence = sequence(result.first_sequence());
+  out.last_sequence = sequence(result.last_sequence());
+  return out;
 }
 
 void ToProto(const RunJob& job, v1::RunJob* out) {

@@ -10,6 +10,9 @@ GatewayRegistration RegistrationFromProto(const v1::Register& registration);
 
 // The hub's runs start from a fresh placement, in ten-tick windows, of a stored behaviour the gateway
 // tags its windows with.
+// A sequence beyond 2^63 - 1 (never stored) reads as 0, so such a result names no stored window.
+GatewayRunResult RunResultFromProto(const v1::RunResult& result);
+
 void ToProto(const RunJob& job, v1::RunJob* out);
 void ToProto(const RunCancellation& cancellation, v1::CancelRun* out);
 

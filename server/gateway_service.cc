@@ -3,7 +3,6 @@
 #include <atomic>
 #include <condition_variable>
 #include <deque>
-#include <map>
 #include <mutex>
 #include <optional>
 #include <thread>
@@ -12,8 +11,6 @@
 #include <spdlog/spdlog.h>
 
 #include "server/gateway_conversion.h"
-#include "server/telemetry_conversion.h"
-#include "server/types_conversion.h"
 #include "server/unary_call.h"
 
 namespace comot::server {
@@ -27,8 +24,8 @@ constexpr std::chrono::milliseconds kCommandPoll(200);
 constexpr size_t kMaxBatch = 256;
 constexpr size_t kMaxReceived = 1024;
 
-// One registered gateway's connection: the two directions of its stream and the windows of the run
-// it is doing.
+// One registered gateway's connection: the two directions of its stream, adapted to its session
+// (which keeps the run's rules, server/core/gateway_hub.h).
 class GatewayLink {
  public:
   GatewayLink(grpc::ServerContext& context, GatewayStream& stream, GatewaySession& session, TelemetryApi& telemetry)
@@ -48,7 +45,6 @@ class GatewayLink {
       if (!command) continue;
       v1::ServerMessage message;
       if (const RunJob* job = std::get_if<RunJob>(&*command)) {
-        StartRun(*job);
         ToProto(*job, message.mutable_run_job());
       } else {
         const RunCancellation& cancellation = std::get<RunCancellation>(*command);
@@ -91,15 +87,6 @@ class GatewayLink {
   }
 
  private:
-  void StartRun(const RunJob& job) {
-    std::lock_guard lock(run_mutex_);
-    run_id_ = job.run_id;
-    run_behaviour_id_ = job.behaviour_id;
-    run_params_ = job.params;
-    run_windows_.clear();
-    run_frames_ = 0;
-  }
-
   // The storing thread: windows that arrived together are stored in one transaction (a group
   // commit — one fsync for the lot, so a gateway streaming at full speed is not held to the disk's
   // fsync rate) and acknowledged; a RunResult is handled after the windows before it.
@@ -127,86 +114,21 @@ class GatewayLink {
     }
   }
 
-  // A window that names no behaviour, or names the run's configuration by its parameters, belongs to
-  // the run in progress, whose behaviour the server stored before sending it: filing it there keeps
-  // the run's telemetry in one place, once.
   void OnWindows(std::vector<v1::GatewayMessage>& messages) {
-    const std::string& gateway_id = session_.registration().gateway_id;
     std::vector<v1::TelemetryWindow> windows;
-    std::vector<v1::ServerMessage> answers(messages.size());
-    std::vector<size_t> position;  // of each stored window among `messages`
-    for (size_t i = 0; i < messages.size(); ++i) {
-      v1::TelemetryWindow& window = *messages[i].mutable_window();
-      if (window.gateway_id() != gateway_id) {
-        RejectedAck(window, Status::InvalidArgument("gateway_id '" + window.gateway_id() +
-                                                    "' is not the id this connection registered, '" + gateway_id + "'"),
-                    answers[i].mutable_ack());
-        continue;
-      }
-      if (std::optional<std::int64_t> run_behaviour = RunBehaviourOf(window)) window.set_behaviour_id(*run_behaviour);
-      windows.push_back(std::move(window));
-      position.push_back(i);
+    windows.reserve(messages.size());
+    for (v1::GatewayMessage& message : messages) windows.push_back(std::move(*message.mutable_window()));
+    for (v1::WindowAck& ack : telemetry_.Acknowledge(windows, session_)) {
+      v1::ServerMessage answer;
+      *answer.mutable_ack() = std::move(ack);
+      Send(answer);
     }
-    std::vector<v1::WindowAck> acks;
-    std::vector<std::optional<TelemetryWindowInput>> stored = telemetry_.Acknowledge(windows, &acks);
-    for (size_t k = 0; k < windows.size(); ++k) {
-      *answers[position[k]].mutable_ack() = std::move(acks[k]);
-      if (stored[k]) KeepForRun(windows[k].sequence(), std::move(stored[k]->frames));
-    }
-    for (const v1::ServerMessage& answer : answers) Send(answer);
-  }
-
-  // The behaviour of the run in progress when `window` belongs to it (see OnWindows), else none.
-  std::optional<std::int64_t> RunBehaviourOf(const v1::TelemetryWindow& window) {
-    std::lock_guard lock(run_mutex_);
-    if (!run_id_ || run_behaviour_id_ == 0) return std::nullopt;
-    if (window.behaviour_case() == v1::TelemetryWindow::BEHAVIOUR_NOT_SET) return run_behaviour_id_;
-    if (!window.has_params()) return std::nullopt;
-    Result<SwarmParams> params = ParamsFromProto(window.params(), "params");
-    if (params.ok() && params->values == run_params_.values) return run_behaviour_id_;
-    return std::nullopt;
-  }
-
-  void KeepForRun(std::uint64_t sequence, std::vector<TrajectoryFrame> frames) {
-    std::lock_guard lock(run_mutex_);
-    // A run reports at most kMaxWindowFrames frames; more could only fail it, so they are not kept.
-    if (!run_id_ || run_frames_ + frames.size() > static_cast<size_t>(kMaxWindowFrames)) return;
-    run_frames_ += frames.size();
-    run_windows_[sequence] = std::move(frames);
   }
 
   void OnRunResult(const v1::RunResult& result) {
-    std::vector<TrajectoryFrame> frames;
-    std::string missing;
-    {
-      std::lock_guard lock(run_mutex_);
-      if (result.first_sequence() == 0 || result.last_sequence() < result.first_sequence()) {
-        missing = "the run reported no windows";
-      }
-      for (std::uint64_t s = result.first_sequence(); missing.empty() && s <= result.last_sequence(); ++s) {
-        auto window = run_windows_.find(s);
-        if (window == run_windows_.end()) {
-          missing = "window " + std::to_string(s) + " of the run was not received and stored on this connection";
-          break;
-        }
-        for (TrajectoryFrame& frame : window->second) frames.push_back(std::move(frame));
-      }
-      run_id_.reset();
-      run_windows_.clear();
-      run_frames_ = 0;
-    }
-    Status reported;
-    if (result.outcome() == v1::RunResult::COMPLETED && missing.empty()) {
-      reported = session_.CompleteRun(result.run_id(), std::move(frames));
-    } else {
-      const std::string why = result.outcome() == v1::RunResult::COMPLETED ? missing
-                              : result.outcome() == v1::RunResult::CANCELLED ? "cancelled by the gateway"
-                                                                             : result.message();
-      reported = session_.FailRun(result.run_id(), why);
-    }
     // A run nobody waits for any more (it timed out, its job was cancelled) is normal; the gateway
     // needs no answer to a RunResult.
-    if (!reported.ok()) {
+    if (Status reported = session_.ReportRun(RunResultFromProto(result)); !reported.ok()) {
       spdlog::debug("gateway {}: run result not used: {}", session_.registration().gateway_id, reported.message());
     }
   }
@@ -222,12 +144,6 @@ class GatewayLink {
   std::condition_variable received_changed_;
   std::deque<v1::GatewayMessage> received_;  // read, not yet stored
 
-  std::mutex run_mutex_;
-  std::optional<std::string> run_id_;  // the run last sent, until its RunResult
-  std::int64_t run_behaviour_id_ = 0;   // the behaviour it runs
-  SwarmParams run_params_;              // with these parameters
-  std::map<std::uint64_t, std::vector<TrajectoryFrame>> run_windows_;  // its windows by sequence
-  size_t run_frames_ = 0;
 };
 
 }  // namespace

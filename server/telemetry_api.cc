@@ -42,29 +42,25 @@ grpc::Status TelemetryApi::UploadWindow(const v1::TelemetryWindow& request, v1::
   return grpc::Status::OK;
 }
 
-std::vector<std::optional<TelemetryWindowInput>> TelemetryApi::Acknowledge(std::span<const v1::TelemetryWindow> windows,
-                                                                          std::vector<v1::WindowAck>* acks) {
-  std::vector<std::optional<TelemetryWindowInput>> stored(windows.size());
-  acks->assign(windows.size(), v1::WindowAck());
+std::vector<v1::WindowAck> TelemetryApi::Acknowledge(std::span<const v1::TelemetryWindow> windows,
+                                                    GatewaySession& session) {
+  std::vector<v1::WindowAck> acks(windows.size());
   std::vector<TelemetryWindowInput> batch;
   std::vector<size_t> position;  // of each batch entry among `windows`
   for (size_t i = 0; i < windows.size(); ++i) {
     Result<TelemetryWindowInput> input = WindowFromProto(windows[i]);
     if (!input.ok()) {
       ReportRefused(windows[i]);
-      RejectedAck(windows[i], input.status(), &(*acks)[i]);
+      RejectedAck(windows[i], input.status(), &acks[i]);
       continue;
     }
     batch.push_back(std::move(*input));
     position.push_back(i);
   }
-  if (batch.empty()) return stored;
-  const std::vector<WindowReceipt> receipts = core_.telemetry().IngestBatch(batch);
-  for (size_t k = 0; k < receipts.size(); ++k) {
-    ToProto(receipts[k], &(*acks)[position[k]]);
-    if (receipts[k].outcome != WindowOutcome::kRejected) stored[position[k]] = std::move(batch[k]);
-  }
-  return stored;
+  if (batch.empty()) return acks;
+  const std::vector<WindowReceipt> receipts = session.StoreWindows(std::move(batch), core_.telemetry());
+  for (size_t k = 0; k < receipts.size(); ++k) ToProto(receipts[k], &acks[position[k]]);
+  return acks;
 }
 
 void TelemetryApi::Upload::Add(const v1::TelemetryWindow& window) {

@@ -27,12 +27,10 @@ class TelemetryApi {
   // A rejected window is the error status; a duplicate is OK with result DUPLICATE.
   grpc::Status UploadWindow(const v1::TelemetryWindow& request, v1::WindowAck* response);
 
-  // Windows of a stream that arrived together, stored in one transaction (a group commit: one fsync
-  // for all of them, not one each): one ack per window, always a verdict, never an error. Returns
-  // each window as the core holds it when it is stored (now or before), for a caller that needs
-  // its frames.
-  std::vector<std::optional<TelemetryWindowInput>> Acknowledge(std::span<const v1::TelemetryWindow> windows,
-                                                               std::vector<v1::WindowAck>* acks);
+  // Windows a gateway streamed that arrived together, stored through its session in one transaction
+  // (a group commit: one fsync for all of them, not one each): one ack per window, in order, always
+  // a verdict, never an error.
+  std::vector<v1::WindowAck> Acknowledge(std::span<const v1::TelemetryWindow> windows, GatewaySession& session);
 
   // The windows of one Upload stream, judged each on its own and stored in batches as they arrive
   // (one transaction per batch: far fewer fsyncs than one per window, and bounded memory however long

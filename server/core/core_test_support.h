@@ -112,8 +112,9 @@ inline std::optional<RunJob> NextRunJob(GatewaySession& session, std::chrono::mi
 
 // A Sphero gateway in a thread. `on_run` sees each run job (numbered from 1) before the simulation
 // runs it and may intervene — close the session, touch the store, block — returning false to leave
-// the run uncompleted. Like the gRPC gateway link, it stores the run's telemetry (one window, tagged
-// with the run's behaviour) before it reports the run complete.
+// the run uncompleted. It speaks to its session as the gRPC gateway link does for a comot-gateway
+// (server/gateway_service.cc): the run's telemetry, one window tagged with the run's behaviour, goes
+// through StoreWindows, then the result through ReportRun.
 class SimulatedSpheroGateway {
  public:
   using RunHook = std::function<bool(const RunJob& job, int run, GatewaySession& session)>;
@@ -141,9 +142,10 @@ class SimulatedSpheroGateway {
         if (job->behaviour_id != 0) window.behaviour_id = job->behaviour_id;
         else window.params = job->params;
         window.frames = RecordSphero(job->params, job->ticks, job->seed).frames;
-        Result<WindowReceipt> stored = core.telemetry().IngestWindow(window);
-        EXPECT_TRUE(stored.ok()) << stored.status().message();
-        EXPECT_TRUE(session_->CompleteRun(job->run_id, std::move(window.frames)).ok());
+        const std::vector<WindowReceipt> stored = session_->StoreWindows({std::move(window)}, core.telemetry());
+        EXPECT_EQ(stored.at(0).outcome, WindowOutcome::kAccepted) << stored.at(0).rejection.message();
+        const Status reported = session_->ReportRun({job->run_id, GatewayRunResult::Outcome::kCompleted, "", run, run});
+        EXPECT_TRUE(reported.ok()) << reported.message();
       }
     });
   }

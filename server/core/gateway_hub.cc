@@ -13,10 +13,20 @@
 namespace comot {
 
 struct GatewaySession::Connection {
+  // The run last sent to the gateway, until it reports it.
+  struct RunInProgress {
+    std::string run_id;
+    std::int64_t behaviour_id = 0;
+    SwarmParams params;
+    std::map<std::int64_t, std::vector<TrajectoryFrame>> windows;  // its stored windows by sequence
+    size_t frames = 0;
+  };
+
   GatewayRegistration registration;
   PlatformDescription platform;
   std::deque<GatewayCommand> queue;  // commands not yet taken by NextCommand
   bool closed = false;
+  std::optional<RunInProgress> run;
 };
 
 struct GatewaySession::Shared {
@@ -76,7 +86,87 @@ std::optional<GatewayCommand> GatewaySession::NextCommand(std::chrono::milliseco
   if (connection_->closed || connection_->queue.empty()) return std::nullopt;
   GatewayCommand command = std::move(connection_->queue.front());
   connection_->queue.pop_front();
+  if (const RunJob* job = std::get_if<RunJob>(&command)) {
+    connection_->run = Connection::RunInProgress{job->run_id, job->behaviour_id, job->params, {}, 0};
+  }
   return command;
+}
+
+std::vector<WindowReceipt> GatewaySession::StoreWindows(std::vector<TelemetryWindowInput> windows,
+                                                        TelemetryIngestor& telemetry) {
+  const std::string& gateway_id = connection_->registration.gateway_id;
+  std::vector<WindowReceipt> receipts(windows.size());
+  std::vector<TelemetryWindowInput> batch;
+  std::vector<size_t> position;  // of each batch entry among `windows`
+  {
+    std::lock_guard lock(shared_->mutex);
+    const std::optional<Connection::RunInProgress>& run = connection_->run;
+    for (size_t i = 0; i < windows.size(); ++i) {
+      TelemetryWindowInput& window = windows[i];
+      if (window.gateway_id != gateway_id) {
+        receipts[i] = {window.gateway_id, window.sequence, WindowOutcome::kRejected,
+                       Status::InvalidArgument("gateway_id '" + window.gateway_id +
+                                               "' is not the id this connection registered, '" + gateway_id + "'"),
+                       0, 0};
+        continue;
+      }
+      const bool of_the_run = run && run->behaviour_id != 0 &&
+                              ((!window.behaviour_id && !window.params) ||
+                               (window.params && window.params->values == run->params.values));
+      if (of_the_run) {
+        window.behaviour_id = run->behaviour_id;
+        window.params.reset();
+      }
+      batch.push_back(std::move(window));
+      position.push_back(i);
+    }
+  }
+  if (batch.empty()) return receipts;
+  std::vector<WindowReceipt> stored = telemetry.IngestBatch(batch);
+  std::lock_guard lock(shared_->mutex);
+  std::optional<Connection::RunInProgress>& run = connection_->run;
+  for (size_t k = 0; k < batch.size(); ++k) {
+    const bool kept = stored[k].outcome != WindowOutcome::kRejected && run &&
+                      run->frames + batch[k].frames.size() <= static_cast<size_t>(kMaxWindowFrames);
+    if (kept) {
+      run->frames += batch[k].frames.size();
+      run->windows[batch[k].sequence] = std::move(batch[k].frames);
+    }
+    receipts[position[k]] = std::move(stored[k]);
+  }
+  return receipts;
+}
+
+Status GatewaySession::ReportRun(const GatewayRunResult& result) {
+  std::vector<TrajectoryFrame> frames;
+  std::string missing;
+  {
+    std::lock_guard lock(shared_->mutex);
+    std::optional<Connection::RunInProgress>& run = connection_->run;
+    if (result.first_sequence <= 0 || result.last_sequence < result.first_sequence) {
+      missing = "the run reported no windows";
+    } else if (!run || run->run_id != result.run_id) {
+      missing = "run " + result.run_id + " is not the run in progress on this connection";
+    }
+    for (std::int64_t s = result.first_sequence; missing.empty() && s <= result.last_sequence; ++s) {
+      auto window = run->windows.find(s);
+      if (window == run->windows.end()) {
+        missing = "window " + std::to_string(s) + " of the run was not received and stored on this connection";
+        break;
+      }
+      for (TrajectoryFrame& frame : window->second) frames.push_back(std::move(frame));
+    }
+    // A result for an older run (one the server cancelled while sending the next) leaves the run in
+    // progress alone.
+    if (run && run->run_id == result.run_id) run.reset();
+  }
+  switch (result.outcome) {
+    case GatewayRunResult::Outcome::kCompleted:
+      return missing.empty() ? CompleteRun(result.run_id, std::move(frames)) : FailRun(result.run_id, missing);
+    case GatewayRunResult::Outcome::kCancelled: return FailRun(result.run_id, "cancelled by the gateway");
+    case GatewayRunResult::Outcome::kFailed: return FailRun(result.run_id, result.message);
+  }
+  return FailRun(result.run_id, result.message);
 }
 
 Status GatewaySession::CompleteRun(std::string_view run_id, std::vector<TrajectoryFrame> frames) {

@@ -5,9 +5,11 @@
 // real robots here.
 //
 // The session is what the GatewayService stream adapter drives: its writer thread blocks in
-// NextCommand and sends each run job or cancellation; its reader thread reports CompleteRun or
-// FailRun; when the stream ends it calls Close (dropping the session does too). Everything is
-// thread-safe; nothing here knows gRPC.
+// NextCommand and sends each run job or cancellation; its reader thread hands over the windows the
+// gateway streams (StoreWindows) and its RunResult (ReportRun); when the stream ends it calls Close
+// (dropping the session does too). The session keeps the rules of a run — which windows belong to the
+// run in progress, how many frames a run may report, that a completed run's windows all arrived — so
+// they hold and are tested without a transport. Everything is thread-safe; nothing here knows gRPC.
 //
 // A run fails — and the job waiting on it with it — when the gateway reports failure, disconnects,
 // sends frames that break the telemetry rules, or takes longer than max(30 s, 3 × the run's robot
@@ -29,6 +31,8 @@
 #include "engine/common/status.h"
 #include "engine/platform/swarm_platform.h"
 #include "server/core/platform_catalog.h"
+#include "server/core/telemetry_ingestor.h"
+#include "server/core/telemetry_window.h"
 
 namespace comot {
 
@@ -59,6 +63,17 @@ struct RunCancellation {
 
 using GatewayCommand = std::variant<RunJob, RunCancellation>;
 
+// How the gateway says a run ended (proto/comot/v1/gateway.proto RunResult).
+struct GatewayRunResult {
+  enum class Outcome { kCompleted, kCancelled, kFailed };
+  std::string run_id;
+  Outcome outcome = Outcome::kFailed;
+  std::string message;  // why it failed, from the gateway
+  // The sequences of the run's windows, first and last; 0 when it produced none.
+  std::int64_t first_sequence = 0;
+  std::int64_t last_sequence = 0;
+};
+
 struct GatewayHubOptions {
   std::chrono::milliseconds min_run_timeout{30'000};
   double run_timeout_factor = 3.0;  // × ticks × tick_seconds
@@ -78,8 +93,22 @@ class GatewaySession {
   const GatewayRegistration& registration() const;
 
   // The next command for this gateway — a run to start or a run to stop, in the order they arose —
-  // waiting up to `timeout`; none on timeout or once closed.
+  // waiting up to `timeout`; none on timeout or once closed. A run job taken here is the run in
+  // progress until its result is reported.
   std::optional<GatewayCommand> NextCommand(std::chrono::milliseconds timeout);
+
+  // Windows the gateway streamed, stored as one batch (TelemetryIngestor::IngestBatch); one receipt
+  // per window, in order. A window must carry this gateway's id. One that names no behaviour, or
+  // names the run in progress by its exact parameters, is filed under the run's behaviour — stored
+  // before the job was sent — so a run's telemetry sits in one place, once. The frames of the run's
+  // stored windows are kept for ReportRun, up to kMaxWindowFrames for the run (more could only fail it).
+  std::vector<WindowReceipt> StoreWindows(std::vector<TelemetryWindowInput> windows, TelemetryIngestor& telemetry);
+
+  // The gateway's result for a run: COMPLETED with every window first..last stored on this session
+  // completes the run with their frames in sequence order (CompleteRun); any other result fails it,
+  // naming the missing window, the gateway's cancel or its message. NOT_FOUND as CompleteRun.
+  Status ReportRun(const GatewayRunResult& result);
+
   // The frames of a finished run (normally one per tick). NOT_FOUND when this gateway has no such
   // run waiting (it failed or timed out meanwhile); INVALID_ARGUMENT for frames that break the
   // telemetry rules, which also fails the run.
