@@ -101,7 +101,7 @@ if(COMOT_BUILD_TESTS)
   # HTTP clients, and the simulated Sphero swarm as the robots behind test gateways and live tuning.
   function(comot_integration_test name)
     add_executable(${name} ${name}.cc)
-    target_link_libraries(${name} PRIVATE comot_server comot_server_test_support comot_sphero
+    target_link_libraries(${name} PRIVATE comot_server comot_server_test_support comot_sphero comot_gateway_runtime
                           GTest::gtest_main GTest::gmock)
     target_compile_definitions(${name} PRIVATE COMOT_VERSION="${PROJECT_VERSION}"
                                COMOTD_BINARY="$<TARGET_FILE:comotd>")
