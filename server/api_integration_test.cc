@@ -197,6 +197,22 @@ TEST_F(ApiTest, MutationsAnswerTheSameOverGrpcAndHttp) {
     ExpectSameAnswer(status, retry, http);
   }
   {
+    // What the server holds from a sender: where a sender without its own buffer continues.
+    v1::GetSenderRequest request;
+    request.set_gateway_id("retrier");
+    v1::Sender sender;
+    ExpectSameAnswer(telemetry_->GetSender(Context().get(), request, &sender), sender, Http("GET", "/v1/senders/retrier"));
+    EXPECT_EQ(sender.gateway_id(), "retrier");
+    EXPECT_EQ(sender.last_sequence(), 1u);
+    request.set_gateway_id("never-heard-of");
+    ASSERT_TRUE(telemetry_->GetSender(Context().get(), request, &sender).ok());
+    EXPECT_EQ(sender.last_sequence(), 0u);
+    request.set_gateway_id("");
+    const grpc::Status refused = telemetry_->GetSender(Context().get(), request, &sender);
+    EXPECT_EQ(refused.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+    EXPECT_THAT(refused.error_message(), HasSubstr("gateway_id"));
+  }
+  {
     v1::RebuildLibraryRequest request;
     request.set_platform(std::string(kSphero));
     request.set_mode("paper");

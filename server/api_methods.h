@@ -33,6 +33,7 @@ inline constexpr ApiMethod kGetGrowthHistory{"comot.v1.LibraryService/GetGrowthH
 
 inline constexpr ApiMethod kUpload{"comot.v1.TelemetryService/Upload", Access::kMutate};
 inline constexpr ApiMethod kUploadWindow{"comot.v1.TelemetryService/UploadWindow", Access::kMutate};
+inline constexpr ApiMethod kGetSender{"comot.v1.TelemetryService/GetSender", Access::kRead};
 
 inline constexpr ApiMethod kTune{"comot.v1.TuningService/Tune", Access::kRead};
 inline constexpr ApiMethod kTuneLive{"comot.v1.TuningService/TuneLive", Access::kRead};

@@ -28,6 +28,7 @@ std::vector<Route> ApiRoutes(const Apis& a) {
                &LibraryApi::ImportLibrary),
       ApiRoute("GET", "/v1/platforms/{platform}/growth", api::kGetGrowthHistory, library, &LibraryApi::GetGrowthHistory),
       ApiRoute("POST", "/v1/platforms/{platform}/windows", api::kUploadWindow, a.telemetry, &TelemetryApi::UploadWindow),
+      ApiRoute("GET", "/v1/senders/{gateway_id}", api::kGetSender, a.telemetry, &TelemetryApi::GetSender),
       ApiRoute("POST", "/v1/platforms/{platform}:tune", api::kTune, a.tuning, &TuningApi::Tune),
       ApiRoute("GET", "/v1/jobs", api::kListJobs, a.jobs, &JobApi::ListJobs),
       ApiRoute("GET", "/v1/jobs/{job_id}", api::kGetJob, a.jobs, &JobApi::GetJob),

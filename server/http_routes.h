@@ -17,6 +17,7 @@
 //   POST /v1/platforms/{platform}/libraries:import          LibraryService.ImportLibrary
 //   GET  /v1/platforms/{platform}/growth                    LibraryService.GetGrowthHistory
 //   POST /v1/platforms/{platform}/windows                   TelemetryService.UploadWindow
+//   GET  /v1/senders/{gateway_id}                           TelemetryService.GetSender
 //   POST /v1/platforms/{platform}:tune                      TuningService.Tune
 //   GET  /v1/jobs                                           JobService.ListJobs
 //   GET  /v1/jobs/{job_id}                                  JobService.GetJob

@@ -2,6 +2,7 @@
 
 #include "server/grpc_status.h"
 #include "server/telemetry_conversion.h"
+#include "storage/validation.h"
 
 namespace comot::server {
 namespace {
@@ -39,6 +40,15 @@ grpc::Status TelemetryApi::UploadWindow(const v1::TelemetryWindow& request, v1::
   Result<WindowReceipt> receipt = core_.telemetry().IngestWindow(*input);
   if (!receipt.ok()) return ToGrpcStatus(receipt.status());
   ToProto(*receipt, response);
+  return grpc::Status::OK;
+}
+
+grpc::Status TelemetryApi::GetSender(const v1::GetSenderRequest& request, v1::Sender* response) {
+  if (Status valid = ValidateIdentifier("gateway_id", request.gateway_id()); !valid.ok()) return ToGrpcStatus(valid);
+  Result<std::optional<std::int64_t>> last = core_.telemetry().LastSequence(request.gateway_id());
+  if (!last.ok()) return ToGrpcStatus(last.status());
+  response->set_gateway_id(request.gateway_id());
+  response->set_last_sequence(static_cast<std::uint64_t>(last->value_or(0)));
   return grpc::Status::OK;
 }
 

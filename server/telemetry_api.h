@@ -26,6 +26,7 @@ class TelemetryApi {
 
   // A rejected window is the error status; a duplicate is OK with result DUPLICATE.
   grpc::Status UploadWindow(const v1::TelemetryWindow& request, v1::WindowAck* response);
+  grpc::Status GetSender(const v1::GetSenderRequest& request, v1::Sender* response);
 
   // Windows a gateway streamed that arrived together, stored through its session in one transaction
   // (a group commit: one fsync for all of them, not one each): one ack per window, in order, always

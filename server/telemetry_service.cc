@@ -21,4 +21,9 @@ grpc::Status TelemetryService::UploadWindow(grpc::ServerContext* context, const 
   return ServeUnary(auth_, api::kUploadWindow, *context, api_, &TelemetryApi::UploadWindow, *request, response);
 }
 
+grpc::Status TelemetryService::GetSender(grpc::ServerContext* context, const v1::GetSenderRequest* request,
+                                         v1::Sender* response) {
+  return ServeUnary(auth_, api::kGetSender, *context, api_, &TelemetryApi::GetSender, *request, response);
+}
+
 }  // namespace comot::server

@@ -17,6 +17,8 @@ class TelemetryService final : public v1::TelemetryService::Service {
                       v1::UploadSummary* response) override;
   grpc::Status UploadWindow(grpc::ServerContext* context, const v1::TelemetryWindow* request,
                             v1::WindowAck* response) override;
+  grpc::Status GetSender(grpc::ServerContext* context, const v1::GetSenderRequest* request,
+                         v1::Sender* response) override;
 
  private:
   TelemetryApi& api_;

@@ -286,14 +286,12 @@ Status GatewayRuntime::KeepWindow(const v1::RunJob& job, std::vector<TrajectoryF
   // The server stored the run's behaviour before sending the job: the windows are filed under it.
   if (job.behaviour_id() != 0) window.set_behaviour_id(job.behaviour_id());
   for (const TrajectoryFrame& frame : frames) contract::ToProto(frame, window.add_frames());
-  // The spool's mark is above every sequence spooled or held by the server (Registered raises it).
-  const std::uint64_t sequence = spool_.last_sequence() + 1;
-  window.set_sequence(sequence);
+  // Continues above every sequence spooled or held by the server (Registered raises the spool's mark).
   // Blocks while the spool is full: flow control. Gives up when the run is cancelled or the gateway stops.
-  Status kept = spool_.Append(window, [this] { return RunShouldStop(); });
-  if (!kept.ok()) return kept;
-  if (*first == 0) *first = sequence;
-  *last = sequence;
+  Result<std::uint64_t> sequence = spool_.AppendNext(std::move(window), [this] { return RunShouldStop(); });
+  if (!sequence.ok()) return sequence.status();
+  if (*first == 0) *first = *sequence;
+  *last = *sequence;
   std::lock_guard lock(mutex_);
   ++summary_.windows_produced;
   changed_.notify_all();

@@ -234,33 +234,48 @@ size_t WindowSpool::Replay(std::string_view contents) {
   return valid_end;
 }
 
+Status WindowSpool::WaitForRoomLocked(std::unique_lock<std::mutex>& lock, const std::function<bool()>& give_up,
+                                      const std::string& what, const std::function<Status()>& admissible) {
+  while (true) {
+    COMOT_RETURN_IF_ERROR(admissible());
+    if (held_.size() < options_.max_windows) return Status::Ok();
+    // Unlocked, so a give_up that looks at the spool (or at anything else) cannot deadlock.
+    lock.unlock();
+    const bool stop = give_up && give_up();
+    lock.lock();
+    if (stop) {
+      return Status::Cancelled(what + " not spooled: gave up waiting while the spool holds " +
+                               std::to_string(held_.size()) + " unacknowledged windows");
+    }
+    room_.wait_for(lock, kGiveUpPoll);
+  }
+}
+
 Status WindowSpool::Append(const v1::TelemetryWindow& window,
                            const std::function<bool()>& give_up) {
   const uint64_t sequence = window.sequence();
   std::string serialized = window.SerializeAsString();
   std::unique_lock lock(mu_);
   // The sequence is checked again after every wait: AcknowledgeThrough may have raised the mark.
-  while (true) {
-    if (sequence <= last_sequence_) {
-      return Status::InvalidArgument("window sequence " + std::to_string(sequence) +
-                                     " is not greater than the spool's last sequence " +
-                                     std::to_string(last_sequence_));
-    }
-    if (held_.size() < options_.max_windows) break;
-    // Unlocked, so a give_up that looks at the spool (or at anything else) cannot deadlock.
-    lock.unlock();
-    const bool stop = give_up && give_up();
-    lock.lock();
-    if (stop) {
-      return Status::Cancelled("window " + std::to_string(sequence) +
-                               " not spooled: gave up waiting while the spool holds " +
-                               std::to_string(held_.size()) + " unacknowledged windows");
-    }
-    room_.wait_for(lock, kGiveUpPoll);
-  }
+  COMOT_RETURN_IF_ERROR(WaitForRoomLocked(lock, give_up, "window " + std::to_string(sequence), [&] {
+    if (sequence > last_sequence_) return Status::Ok();
+    return Status::InvalidArgument("window sequence " + std::to_string(sequence) +
+                                   " is not greater than the spool's last sequence " + std::to_string(last_sequence_));
+  }));
   COMOT_RETURN_IF_ERROR(WriteLocked(EncodeRecord(kWindow, serialized)));
   HoldLocked(sequence, std::move(serialized));
   return Status::Ok();
+}
+
+Result<uint64_t> WindowSpool::AppendNext(v1::TelemetryWindow window, const std::function<bool()>& give_up) {
+  std::unique_lock lock(mu_);
+  COMOT_RETURN_IF_ERROR(WaitForRoomLocked(lock, give_up, "the next window", [] { return Status::Ok(); }));
+  const uint64_t sequence = last_sequence_ + 1;
+  window.set_sequence(sequence);
+  std::string serialized = window.SerializeAsString();
+  COMOT_RETURN_IF_ERROR(WriteLocked(EncodeRecord(kWindow, serialized)));
+  HoldLocked(sequence, std::move(serialized));
+  return sequence;
 }
 
 void WindowSpool::Acknowledge(uint64_t sequence) {

@@ -96,6 +96,9 @@ class WindowSpool {
   // every 50 ms, without the spool's lock held, and an empty one never gives up. INTERNAL when the
   // file cannot be written; the window is then not held.
   Status Append(const v1::TelemetryWindow& window, const std::function<bool()>& give_up);
+  // The same with the next sequence, last_sequence() + 1, chosen once there is room — so a mark
+  // raised meanwhile (AcknowledgeThrough) is respected. Returns the sequence given to the window.
+  Result<uint64_t> AppendNext(v1::TelemetryWindow window, const std::function<bool()>& give_up);
 
   // The server is done with window `sequence`. A no-op when it is not held.
   void Acknowledge(uint64_t sequence);
@@ -133,6 +136,10 @@ class WindowSpool {
 
   // Writes one encoded record; file_bytes_ follows. A failed write is cut back off the file.
   Status WriteLocked(std::string_view record);
+  // Waits until fewer than max_windows are held, polling give_up (CANCELLED naming `what`);
+  // `admissible`, checked under the lock after every wait, may refuse the window first.
+  Status WaitForRoomLocked(std::unique_lock<std::mutex>& lock, const std::function<bool()>& give_up,
+                           const std::string& what, const std::function<Status()>& admissible);
   // The state changes behind both the live calls and Replay.
   void HoldLocked(uint64_t sequence, std::string serialized);
   void ForgetLocked(uint64_t sequence);

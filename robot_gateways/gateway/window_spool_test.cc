@@ -262,6 +262,25 @@ TEST_F(WindowSpoolTest, AppendBlocksWhenFullUntilAnAcknowledgementMakesRoom) {
   EXPECT_THAT(Sequences(spool->Unacknowledged()), ElementsAre(2, 3));
 }
 
+TEST_F(WindowSpoolTest, AppendNextNumbersAboveAMarkRaisedWhileItWaitedForRoom) {
+  std::unique_ptr<WindowSpool> spool = OpenSpool(/*max_windows=*/1);
+  Result<uint64_t> first = spool->AppendNext(MakeWindow(0), nullptr);
+  ASSERT_TRUE(first.ok()) << first.status().message();
+  EXPECT_EQ(*first, 1u);
+  Result<uint64_t> second = Status::Internal("not returned");
+  std::thread producer([&] { second = spool->AppendNext(MakeWindow(0), nullptr); });
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  spool->AcknowledgeThrough(50);  // a registration: the server holds more than this spool ever had
+  producer.join();
+  ASSERT_TRUE(second.ok()) << second.status().message();
+  EXPECT_EQ(*second, 51u);
+  const std::vector<v1::TelemetryWindow> held = spool->Unacknowledged();
+  ASSERT_EQ(held.size(), 1u);
+  EXPECT_EQ(held[0].sequence(), 51u);  // the window carries the sequence it was given
+  spool.reset();
+  EXPECT_EQ(OpenSpool()->last_sequence(), 51u);
+}
+
 TEST_F(WindowSpoolTest, AppendReturnsCancelledWhenGiveUpTurnsTrueWhileFull) {
   std::unique_ptr<WindowSpool> spool = OpenSpool(/*max_windows=*/1);
   AppendAll(*spool, 1, 1);
