@@ -4,7 +4,9 @@
 // a server killed with SIGKILL in the middle of a run, both end with every window of the gateway
 // stored exactly once: sequences 1…N, none twice, none missing.
 #include <csignal>
+#include <iterator>
 #include <regex>
+#include <sstream>
 #include <set>
 #include <thread>
 
@@ -246,6 +248,90 @@ TEST_F(GatewayProcessTest, AServerKilledMidRunLosesNoWindowOfTheGateway) {
   // A new job on the restarted server runs on the reconnected gateway.
   EXPECT_EQ(WaitForJob(Grow(15.0, 1).id(), 60s).state(), v1::Job::SUCCEEDED);
   StopAndExpectNothingLost(*gateway);
+}
+
+// The robot-laptop path without a growth job: `comot-gateway record --upload` runs a preset and
+// uploads its windows, filed under the preset's behaviour; a second recording without the first's
+// spool continues the sequence above what the server holds; a recording while the server is away
+// stays in the spool and goes up first with the next one.
+TEST_F(GatewayProcessTest, RecordUploadsARunAndNeverReusesASequence) {
+  const std::uint64_t sr1_before = Behaviour("SR1").window_count();
+  const auto record = [&](std::vector<std::string> extra, const std::string& server,
+                          const std::string& preset = "SR1") {
+    std::vector<std::string> args{"record", "--platform", "spherobolt-sim", "--gateway-id", "laptop", "--server", server,
+                                  "--token-file", token_file_.string(), "--preset", preset, "--seconds", "20",
+                                  "--speed", "max"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    auto process = std::make_unique<ChildProcess>(COMOT_GATEWAY_BINARY, dir_.path(), "record", args);
+    EXPECT_TRUE(process->HasExited(30s));
+    return process;
+  };
+  auto first = record({"--upload"}, address_);
+  EXPECT_EQ(first->exit_code(), 0) << first->err();
+  EXPECT_THAT(first->err(), HasSubstr("windows 1–8"));  // 20 s of 0.25 s ticks, ten ticks a window
+  EXPECT_THAT(first->err(), HasSubstr("uploaded: 8 accepted, 0 duplicate, 0 rejected; 0 left in the spool"));
+  EXPECT_EQ(Behaviour("SR1").window_count(), sr1_before + 8);
+
+  auto second = record({"--upload", "--seed", "2"}, address_);  // no spool: the server says where to go on
+  EXPECT_EQ(second->exit_code(), 0) << second->err();
+  EXPECT_THAT(second->err(), HasSubstr("windows 9–16"));
+
+  const std::string spool = (dir_.path() / "laptop.spool").string();
+  const std::string nobody = "127.0.0.1:" + std::to_string(::comot::testing::FreeLoopbackPort());
+  auto with_spool = record({"--upload", "--spool", spool, "--seed", "3"}, address_);
+  EXPECT_EQ(with_spool->exit_code(), 0) << with_spool->err();
+  EXPECT_THAT(with_spool->err(), HasSubstr("windows 17–24"));
+  auto away = record({"--spool", spool, "--seed", "4"}, nobody);  // recorded only
+  EXPECT_EQ(away->exit_code(), 0) << away->err();
+  EXPECT_THAT(away->err(), HasSubstr("windows 25–32"));
+  EXPECT_THAT(away->err(), HasSubstr("8 windows kept in"));
+  auto back = record({"--upload", "--spool", spool, "--seed", "5"}, address_);
+  EXPECT_EQ(back->exit_code(), 0) << back->err();
+  EXPECT_THAT(back->err(), HasSubstr("windows 33–40"));
+  EXPECT_THAT(back->err(), HasSubstr("uploaded: 16 accepted, 0 duplicate, 0 rejected; 0 left in the spool"));
+  EXPECT_EQ(Behaviour("SR1").window_count(), sr1_before + 40);
+  auto unreachable = record({"--upload", "--spool", spool}, nobody);
+  ASSERT_TRUE(unreachable->HasExited(1s));
+  EXPECT_EQ(unreachable->exit_code(), 7) << unreachable->err();  // UNAVAILABLE (contract/status_codes.h)
+
+  auto unknown = record({"--upload"}, address_, "XX9");
+  EXPECT_EQ(unknown->exit_code(), 2);
+  EXPECT_THAT(unknown->err(), HasSubstr("spherobolt has no preset 'XX9' (SC1, SC2, SC3, SC4, SC5, SC6, SR1, SR2, SR3, SR4, SR5, SR6)"));
+  auto outside = record({"--upload", "--params", "Vmax=900"}, address_);
+  EXPECT_EQ(outside->exit_code(), 2);
+  EXPECT_THAT(outside->err(), HasSubstr("Vmax"));
+  StopComotd();
+  ExpectEveryWindowStoredOnce(kSphero, "laptop");
+}
+
+// `comot-gateway tune-live`: the server proposes, the gateway's robots run each proposal and answer
+// with their frames, until the server's stop rule or the step budget; the gateway prints the reward
+// trace and the robot-space parameters.
+TEST_F(GatewayProcessTest, TuneLiveRunsTheServersProposalsOnTheRobots) {
+  ASSERT_EQ(UploadPresetWindows(v1::LABEL_COLLECTIVE, "recorder-2").accepted(), 6u);
+  Rebuild();
+  ChildProcess tune(COMOT_GATEWAY_BINARY, dir_.path(), "tune-live",
+                    {"tune-live", "--platform", "spherobolt-sim", "--gateway-id", "laptop", "--server", address_,
+                     "--token-file", token_file_.string(), "--preset", "SR1", "--speed", "max", "--max-steps", "4",
+                     "--target-reward", "5"});
+  ASSERT_TRUE(tune.HasExited(30s));
+  EXPECT_EQ(tune.exit_code(), 0) << tune.err();
+  EXPECT_THAT(tune.out(), HasSubstr("step 1: running 2.5 s\n"));
+  EXPECT_THAT(tune.out(), HasSubstr("step 4: running 2.5 s, previous reward "));
+  EXPECT_THAT(tune.out(), HasSubstr("step budget reached after 4 steps with library version 1"));
+  const std::optional<std::vector<std::string>> trace =
+      tune.WaitForOutput(std::regex(R"(reward trace:((?: -?[0-9.e-]+)+)\n)"), 0ms);
+  ASSERT_TRUE(trace) << tune.out();
+  std::istringstream rewards((*trace)[1]);
+  EXPECT_EQ(std::distance(std::istream_iterator<double>(rewards), std::istream_iterator<double>()), 4);
+  EXPECT_THAT(tune.out(), HasSubstr("robot-space parameters (spherobolt): Ws="));
+
+  ChildProcess refused(COMOT_GATEWAY_BINARY, dir_.path(), "tune-live",
+                       {"tune-live", "--platform", "spherobolt-sim", "--gateway-id", "laptop", "--server", address_,
+                        "--token-file", token_file_.string(), "--preset", "SR1", "--library-version", "9"});
+  ASSERT_TRUE(refused.HasExited(10s));
+  EXPECT_EQ(refused.exit_code(), 3) << refused.err();  // NOT_FOUND
+  EXPECT_THAT(refused.err(), HasSubstr("live tuning: NOT_FOUND"));
 }
 
 }  // namespace

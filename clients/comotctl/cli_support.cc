@@ -208,17 +208,6 @@ std::string FormatSeconds(double seconds) {
   return buffer;
 }
 
-std::string FormatParams(const SwarmParams& params) {
-  std::string out;
-  for (int i = 0; i < kParamCount; ++i) {
-    char buffer[48];
-    std::snprintf(buffer, sizeof buffer, "%s%s=%.4g", i ? "," : "", std::string(kParamNames[i]).c_str(),
-                  params.values[i]);
-    out += buffer;
-  }
-  return out;
-}
-
 nlohmann::json ParamsToJson(const SwarmParams& params) {
   nlohmann::json json = nlohmann::json::object();
   for (int i = 0; i < kParamCount; ++i) json[std::string(kParamNames[i])] = params.values[i];

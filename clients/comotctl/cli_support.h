@@ -91,7 +91,6 @@ void RunParallel(size_t tasks, int threads, const std::function<void(size_t)>& r
 
 std::string Fixed(double value, int decimals);
 std::string FormatSeconds(double seconds);
-std::string FormatParams(const SwarmParams& params);
 nlohmann::json ParamsToJson(const SwarmParams& params);
 
 }  // namespace comot::cli

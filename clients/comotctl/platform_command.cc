@@ -86,7 +86,7 @@ void Run(const RunOptions& o, bool json) {
               << "\n";
     return;
   }
-  std::cout << d.name << " " << (o.preset.empty() ? "custom" : o.preset) << ": " << FormatParams(params) << "\n"
+  std::cout << d.name << " " << (o.preset.empty() ? "custom" : o.preset) << ": " << FormatParamAssignments(params) << "\n"
             << ticks << " ticks (" << Fixed(o.seconds, 1) << " s) -> " << prefix << ".csv"
             << (paths.size() <= 8 ? ", " + prefix + ".svg" : "") << "\n"
             << "coverage " << Fixed(coverage.max_percent, 0) << " % of the 10 x 10 grid, reached at "

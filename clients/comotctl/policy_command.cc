@@ -289,13 +289,13 @@ void Tune(const TuneOptions& o, bool json) {
               << "\n";
     return;
   }
-  std::cout << "start   " << FormatParams(start) << "\n";
+  std::cout << "start   " << FormatParamAssignments(start) << "\n";
   Table table({"step", "configuration", "kb f", "reward"});
   for (size_t i = 0; i < result.trace.size(); ++i) {
-    table.Add({std::to_string(i + 1), FormatParams(result.trace[i].params), Fixed(result.trace[i].structured_fraction, 3),
+    table.Add({std::to_string(i + 1), FormatParamAssignments(result.trace[i].params), Fixed(result.trace[i].structured_fraction, 3),
                Fixed(result.trace[i].reward, 2)});
   }
-  std::cout << table.Render() << "chosen  " << FormatParams(result.chosen) << "\n"
+  std::cout << table.Render() << "chosen  " << FormatParamAssignments(result.chosen) << "\n"
             << tuner->name() << " tuned in " << Fixed(1e3 * seconds, 1) << " ms (" << result.trace.size()
             << " windows); the following " << o.evaluate_windows << "-window episode scored "
             << Fixed(episode_reward, 1) << " (>= 250 reads as likely collective), rater: " << structured << "/"

@@ -41,7 +41,7 @@ std::string Number(double value) {
 
 std::string FormatProtoParams(const v1::SwarmParams& params) {
   Result<SwarmParams> values = contract::ParamsFromProto(params, "params");
-  return values.ok() ? FormatParams(*values) : "(" + values.status().message() + ")";
+  return values.ok() ? FormatParamAssignments(*values) : "(" + values.status().message() + ")";
 }
 
 }  // namespace comot::cli

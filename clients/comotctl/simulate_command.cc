@@ -71,7 +71,7 @@ void Simulate(const SimulateOptions& o, bool json) {
               << "\n";
     return;
   }
-  std::cout << "configuration " << FormatParams(params) << "\n";
+  std::cout << "configuration " << FormatParamAssignments(params) << "\n";
   Table table({"window", "ticks", "flocking", "polarisation", "largest group", "rater", "kb f", "reward"});
   for (size_t w = 0; w < scores.size(); ++w) {
     const WindowScore& s = scores[w];
@@ -163,7 +163,7 @@ void AddSimulateCommands(CLI::App& app, const GlobalOptions& global) {
     nlohmann::json out = nlohmann::json::array();
     Table table({"platform", "name", "intent", "parameters", "description"});
     for (const Preset& p : BundledPresets()) {
-      table.Add({p.platform, p.name, p.intent, FormatParams(p.params), p.description});
+      table.Add({p.platform, p.name, p.intent, FormatParamAssignments(p.params), p.description});
       out.push_back({{"platform", p.platform}, {"name", p.name}, {"intent", p.intent},
                      {"description", p.description}, {"params", ParamsToJson(p.params)}});
     }

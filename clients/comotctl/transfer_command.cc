@@ -115,7 +115,7 @@ void Grow(const std::string& platform_name, const LibraryFlags& f, int max_itera
                                        {"collective", it.library.collective_behaviours},
                                        {"mean_feature_kld", it.library.metrics.mean_feature_kld}});
                     table.Add({std::to_string(it.iteration), it.tuned_from,
-                               it.iteration ? FormatParams(it.tuning.robot_chosen) : "",
+                               it.iteration ? FormatParamAssignments(it.tuning.robot_chosen) : "",
                                it.iteration ? Fixed(it.tuned_structured_fraction, 2) : "",
                                std::to_string(it.library.random_behaviours),
                                std::to_string(it.library.collective_behaviours),
@@ -198,10 +198,10 @@ void Tune(const std::string& platform_name, const TuneFlags& t, const LibraryFla
               << "\n";
     return;
   }
-  std::cout << "start (robot)  " << FormatParams(start) << "\n"
-            << "start (boids)  " << FormatParams(tuned.boid_start) << "\n"
-            << "tuned (boids)  " << FormatParams(tuned.boid_chosen) << "\n"
-            << "tuned (robot)  " << FormatParams(tuned.robot_chosen) << "\n"
+  std::cout << "start (robot)  " << FormatParamAssignments(start) << "\n"
+            << "start (boids)  " << FormatParamAssignments(tuned.boid_start) << "\n"
+            << "tuned (boids)  " << FormatParamAssignments(tuned.boid_chosen) << "\n"
+            << "tuned (robot)  " << FormatParamAssignments(tuned.robot_chosen) << "\n"
             << "tuned in " << FormatSeconds(tuned.seconds) << " (" << tuned.boid_trace.size() << " CoMoT steps)\n"
             << "cumulative reward over " << t.windows << " windows on " << d.name << (library ? " through the library" : " without transfer")
             << ": untuned " << Fixed(before.cumulative_reward, 1) << ", tuned " << Fixed(after.cumulative_reward, 1) << "\n"

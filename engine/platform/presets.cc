@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
 
 #include <nlohmann/json.hpp>
 
@@ -104,6 +105,17 @@ Result<SwarmParams> ParseParamAssignments(std::string_view text, SwarmParams bas
     text.remove_prefix(comma + 1);
   }
   return base;
+}
+
+std::string FormatParamAssignments(const SwarmParams& params) {
+  std::string out;
+  for (int i = 0; i < kParamCount; ++i) {
+    char buffer[48];
+    std::snprintf(buffer, sizeof buffer, "%s%s=%.4g", i ? "," : "", std::string(kParamNames[i]).c_str(),
+                  params.values[i]);
+    out += buffer;
+  }
+  return out;
 }
 
 }  // namespace comot

@@ -35,5 +35,7 @@ std::vector<Preset> PresetsOf(const std::vector<Preset>& presets, std::string_vi
 
 // Parses "Ws=0.1,Wa=0.5,..." over `base`: named parameters replace base values.
 Result<SwarmParams> ParseParamAssignments(std::string_view text, SwarmParams base);
+// The inverse: all 11 parameters as "Ws=0.2,Wa=0.5,..." (4 significant digits).
+std::string FormatParamAssignments(const SwarmParams& params);
 
 }  // namespace comot
