@@ -66,13 +66,13 @@ class GatewayProcessTest : public ComotdTest {
   }
 
   v1::Job Grow(double run_seconds, std::uint32_t max_steps, std::string_view platform = kSphero,
-               std::uint32_t initial_random_behaviours = 0) {
+               std::uint32_t initial_random_behaviours = 0, std::uint32_t tune_budget = 2) {
     v1::GrowLibraryRequest request;
     request.set_platform(std::string(platform));
     request.set_initial_random_behaviours(initial_random_behaviours);
     request.set_run_seconds(run_seconds);
     request.set_max_steps(max_steps);
-    request.set_tune_budget(2);
+    request.set_tune_budget(tune_budget);
     request.set_seed(5);
     v1::Job job;
     const grpc::Status status = library_->GrowLibrary(Context().get(), request, &job);
@@ -165,15 +165,19 @@ TEST_F(GatewayProcessTest, AGrowthJobRunsOnTheGatewayProcess) {
 }
 
 // Two gateways at once — the Bullet Pioneer swarm and the simulated Sphero — each serving its
-// platform's growth job; the Pioneer's starts from nothing (configurations drawn within its bounds).
+// platform's whole iterative growth job, until the library is balanced (every tuned behaviour judged
+// by the ground truth on the gateway's robots); the Pioneer's starts from nothing (configurations
+// drawn within its bounds).
 TEST_F(GatewayProcessTest, APioneerAndASpheroGatewayServeTheirPlatformsGrowthAtOnce) {
   auto sphero = StartGateway();
   auto pioneer = StartGateway("pioneer3dx", "pioneer-lab");
-  const v1::Job sphero_job = Grow(15.0, 2);
-  const v1::Job pioneer_job = Grow(15.0, 1, "pioneer3dx", 2);
-  EXPECT_EQ(WaitForJob(sphero_job.id(), 120s).state(), v1::Job::SUCCEEDED);
-  const v1::Job pioneer_done = WaitForJob(pioneer_job.id(), 120s);
-  EXPECT_EQ(pioneer_done.state(), v1::Job::SUCCEEDED) << pioneer_done.message();
+  const v1::Job sphero_job = Grow(15.0, 0, kSphero, 0, 10);
+  const v1::Job pioneer_job = Grow(15.0, 0, "pioneer3dx", 2, 10);
+  for (const v1::Job& done : {WaitForJob(sphero_job.id(), 120s), WaitForJob(pioneer_job.id(), 120s)}) {
+    EXPECT_EQ(done.state(), v1::Job::SUCCEEDED) << done.message();
+    EXPECT_EQ(done.result().stop(), "balanced") << done.message();
+    EXPECT_GE(done.result().counts().collective(), done.result().counts().random()) << done.message();
+  }
   Stop(*sphero);
   Stop(*pioneer);
   EXPECT_THAT(pioneer->err(), HasSubstr("registered pioneer3dx (8 robots)"));
