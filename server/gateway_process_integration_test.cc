@@ -310,14 +310,14 @@ TEST_F(GatewayProcessTest, RecordUploadsARunAndNeverReusesASequence) {
 
 // `comot-gateway tune-live`: the server proposes, the gateway's robots run each proposal and answer
 // with their frames, until the server's stop rule or the step budget; the gateway prints the reward
-// trace and the robot-space parameters.
+// trace and the robot-space parameters, then judges them on the robots by the ground truth.
 TEST_F(GatewayProcessTest, TuneLiveRunsTheServersProposalsOnTheRobots) {
   ASSERT_EQ(UploadPresetWindows(v1::LABEL_COLLECTIVE, "recorder-2").accepted(), 6u);
   Rebuild();
   ChildProcess tune(COMOT_GATEWAY_BINARY, dir_.path(), "tune-live",
                     {"tune-live", "--platform", "spherobolt-sim", "--gateway-id", "laptop", "--server", address_,
                      "--token-file", token_file_.string(), "--preset", "SR1", "--speed", "max", "--max-steps", "4",
-                     "--target-reward", "5"});
+                     "--target-reward", "5", "--verify-seconds", "20"});
   ASSERT_TRUE(tune.HasExited(30s));
   EXPECT_EQ(tune.exit_code(), 0) << tune.err();
   EXPECT_THAT(tune.out(), HasSubstr("step 1: running 2.5 s\n"));
@@ -329,6 +329,12 @@ TEST_F(GatewayProcessTest, TuneLiveRunsTheServersProposalsOnTheRobots) {
   std::istringstream rewards((*trace)[1]);
   EXPECT_EQ(std::distance(std::istream_iterator<double>(rewards), std::istream_iterator<double>()), 4);
   EXPECT_THAT(tune.out(), HasSubstr("robot-space parameters (spherobolt): Ws="));
+  // Whether it swarms is then measured on the robots, not taken from the library's reward: 20 s of
+  // 0.25 s ticks after the 10 s transient are four judged windows.
+  EXPECT_TRUE(tune.WaitForOutput(std::regex(R"(ground truth on the robots \(20 s of the tuned configuration\): [0-4] of 4 )"
+                                            R"(judged windows collective \(\d+ %; needs 50 %\) — (NOT )?collective)"),
+                                 0ms))
+      << tune.out();
 
   ChildProcess refused(COMOT_GATEWAY_BINARY, dir_.path(), "tune-live",
                        {"tune-live", "--platform", "spherobolt-sim", "--gateway-id", "laptop", "--server", address_,

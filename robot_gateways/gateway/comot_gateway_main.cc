@@ -15,6 +15,7 @@
 #include <atomic>
 #include <cmath>
 #include <csignal>
+#include <cstdio>
 #include <functional>
 #include <iostream>
 #include <optional>
@@ -56,6 +57,7 @@ struct Flags {
   std::optional<std::int64_t> library_version;
   std::optional<std::uint32_t> max_steps;
   std::optional<double> target_reward;
+  double verify_seconds = 60.0;
 };
 
 // "realtime" 1, "max" 0 (as fast as the swarm computes), or a positive factor.
@@ -282,8 +284,25 @@ int TuneLive(const Flags& f, Setup& setup, const sigset_t& stop_signals) {
             << " steps with library version " << result.library_version() << "\nreward trace:";
   for (double reward : result.reward_trace()) std::cout << " " << reward;
   Result<SwarmParams> tuned = contract::ParamsFromProto(result.robot_params(), "robot_params");
-  std::cout << "\nrobot-space parameters (" << platform.name << "): "
-            << (tuned.ok() ? FormatParamAssignments(*tuned) : tuned.status().message()) << "\n";
+  if (!tuned.ok()) return Refused("live tuning", grpc::Status(grpc::StatusCode::INTERNAL, tuned.status().message()));
+  std::cout << "\nrobot-space parameters (" << platform.name << "): " << FormatParamAssignments(*tuned) << "\n"
+            << std::flush;
+  if (f.verify_seconds <= 0 || stop) return 0;
+  Result<BehaviourVerdict> verdict = Status::Cancelled("not run");
+  {
+    StopOnSignal waiter(stop_signals, [&] { stop = true; });
+    verdict = VerifyOnRobots(*setup.swarm, *tuned, f.verify_seconds, {setup.speed}, [&] { return stop.load(); });
+  }
+  if (!verdict.ok()) {
+    std::cout << "ground truth on the robots: not measured: " << verdict.status().message() << "\n";
+    return 0;
+  }
+  const double needed_share = platform.collective.min_window_share;
+  std::printf("ground truth on the robots (%.0f s of the tuned configuration): %d of %zu judged windows collective "
+              "(%.0f %%; needs %.0f %%) — %s; polarisation %.2f, largest group %.0f %%, spacing %.1f bodies\n",
+              f.verify_seconds, verdict->collective_windows, verdict->windows.size(), 100 * verdict->collective_share(),
+              100 * needed_share, verdict->collective ? "collective" : "NOT collective",
+              verdict->mean.polarisation, 100 * verdict->mean.largest_group, verdict->mean.spacing_bodies);
   return 0;
 }
 
@@ -346,6 +365,9 @@ int main(int argc, char** argv) {
   tune_live->add_option("--library-version", f.library_version, "Library version to map through (default: active)");
   tune_live->add_option("--max-steps", f.max_steps, "Proposals at most, 1-100 (server default 10)");
   tune_live->add_option("--target-reward", f.target_reward, "Stop once a window's reward reaches this (server default 4)");
+  tune_live->add_option("--verify-seconds", f.verify_seconds,
+                        "Then run the tuned configuration this long and judge it by the ground truth; 0: skip")
+      ->capture_default_str();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -61,4 +61,27 @@ grpc::Status TuneLiveOnRobots(const contract::ClientChannel& channel, SwarmPlatf
   return stream->Finish();
 }
 
+Result<BehaviourVerdict> VerifyOnRobots(SwarmPlatform& swarm, const SwarmParams& params, double seconds,
+                                        const RunPacing& pacing, const std::function<bool()>& stop) {
+  Result<GroundTruth> judge = GroundTruth::For(swarm.description());
+  if (!judge.ok()) return judge.status();
+  if (seconds < judge->ShortestJudgedRunSeconds(swarm.description().tick_seconds)) {
+    return Status::FailedPrecondition("a verification of " + std::to_string(seconds) + " s is shorter than the " +
+                                      std::to_string(judge->ShortestJudgedRunSeconds(swarm.description().tick_seconds)) +
+                                      " s the ground truth needs for one judged window");
+  }
+  v1::RunJob job;
+  contract::ToProto(params, job.mutable_params());
+  job.set_seconds(seconds);
+  job.set_reset(false);
+  Trajectory run;
+  const RunReport report = ExecuteRun(swarm, job, pacing, stop, [&](std::vector<TrajectoryFrame> frames) {
+    for (TrajectoryFrame& frame : frames) run.frames.push_back(std::move(frame));
+    return Status::Ok();
+  });
+  if (report.outcome == v1::RunResult::FAILED) return Status::InvalidArgument(report.message);
+  if (report.outcome == v1::RunResult::CANCELLED) return Status::Cancelled("verification stopped");
+  return judge->JudgeBehaviour(run);
+}
+
 }  // namespace comot::gateway

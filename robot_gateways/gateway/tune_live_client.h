@@ -3,6 +3,10 @@
 // they are — real robots cannot be put back, so the swarm is placed once, at the start — and the
 // frames go back as the observation, until the server's stop rule (target reward reached) or its
 // step budget ends the session with the best configuration observed.
+//
+// The server's reward is the library judging its own proposal; whether the tuned configuration
+// really swarms is then measured on the robots by the library-free ground truth
+// (engine/recognition/ground_truth.h, VerifyOnRobots).
 #pragma once
 
 #include <cstdint>
@@ -12,6 +16,7 @@
 #include "comot/v1/tuning.pb.h"
 #include "contract/client_channel.h"
 #include "engine/platform/swarm_platform.h"
+#include "engine/recognition/ground_truth.h"
 #include "robot_gateways/gateway/run_executor.h"
 
 namespace comot::gateway {
@@ -33,5 +38,11 @@ grpc::Status TuneLiveOnRobots(const contract::ClientChannel& channel, SwarmPlatf
                               const TuneLiveOptions& options,
                               const std::function<void(const v1::TuneLiveProposal&)>& on_proposal,
                               const std::function<bool()>& stop, v1::TuneLiveResult* result);
+
+// Runs `params` on the robots for `seconds` from where they are and judges the run with the platform's
+// ground truth. INVALID_ARGUMENT for parameters the robots cannot run, FAILED_PRECONDITION for a
+// platform without collective criteria or a run too short for one judged window, CANCELLED on stop().
+Result<BehaviourVerdict> VerifyOnRobots(SwarmPlatform& swarm, const SwarmParams& params, double seconds,
+                                        const RunPacing& pacing, const std::function<bool()>& stop);
 
 }  // namespace comot::gateway
