@@ -261,6 +261,8 @@ TEST_F(GrowthTest, ShutdownCancelsTheJobAndEndsEveryStream) {
   std::unique_ptr<grpc::ClientReader<v1::Job>> updates = jobs_->WatchJob(context.get(), watch);
   v1::Job job;
   ASSERT_TRUE(updates->Read(&job));
+  // The first run (60 s of robot time, 4.8 s at 12.5 × real time) is on the robots.
+  ASSERT_TRUE(gateway->WaitFor([](const gateway::GatewaySummary& s) { return s.windows_produced > 0; }));
 
   const auto before = std::chrono::steady_clock::now();
   server_->Shutdown(std::chrono::seconds(10));
