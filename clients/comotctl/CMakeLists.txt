@@ -9,9 +9,11 @@ add_executable(comotctl
   platforms.cc
   policy_command.cc
   simulate_command.cc
+  sphero_command.cc
   transfer_command.cc
 )
-target_link_libraries(comotctl PRIVATE comot_engine comot_experiments comot_platforms comot_bundled_data CLI11::CLI11)
+target_link_libraries(comotctl PRIVATE comot_engine comot_experiments comot_platforms comot_bundled_data comot_sphero_api
+                      CLI11::CLI11)
 comot_warnings(comotctl)
 
 # `comotctl server ...`, the commands that talk to comotd over gRPC: a library so that its unit

@@ -37,5 +37,6 @@ void AddTransferCommands(CLI::App& app, const GlobalOptions& global);
 void AddPaperCommands(CLI::App& app, const GlobalOptions& global);
 void AddOutcomeCommands(CLI::App& app, const GlobalOptions& global);
 void AddServerCommands(CLI::App& app, const GlobalOptions& global);
+void AddSpheroCommands(CLI::App& app, const GlobalOptions& global);
 
 }  // namespace comot::cli

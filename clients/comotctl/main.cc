@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   comot::cli::AddPaperCommands(app, global);
   comot::cli::AddOutcomeCommands(app, global);
   comot::cli::AddServerCommands(app, global);
+  comot::cli::AddSpheroCommands(app, global);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

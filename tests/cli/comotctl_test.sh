@@ -51,6 +51,18 @@ expect "platform run pioneer" 0 "pioneer3dx PC1: .*" -- "$ctl" platform run pion
 expect "platform unknown preset" 2 "unknown spherobolt preset 'PR1'" -- "$ctl" platform run sphero PR1
 expect "platform unknown" 2 "unknown platform 'roomba'" -- "$ctl" platform run roomba X
 
+# The Sphero codec: the doc's vectors (docs/sphero-api-v2.md), a capture split across notifications,
+# a corrupted frame.
+expect "sphero encode wake" 0 "^8D 0A 13 0D 00 D5 D8$" -- "$ctl" sphero encode wake
+expect "sphero encode escaped" 0 "^8D 0A 13 0D AB 05 48 D8$" -- "$ctl" sphero encode wake --seq 141
+expect "sphero encode drive" 0 "^8D 3A 12 01 16 07 01 64 00 5A 00 D6 D8$" -- "$ctl" sphero encode drive 100 90 --seq 1
+expect "sphero encode stream mask" 0 "^8D 3A 12 01 18 00 05 00 64 00 00 01 00 78 B8 D8$" -- \
+  "$ctl" sphero encode stream-mask 100 0 0x00010078 --seq 5
+expect "sphero encode bad value" 2 "HEADING \(0-359\) '400' is not a number from 0 to 359" -- "$ctl" sphero encode drive 1 400
+expect "sphero decode split" 0 "drive with heading \(DID 0x16 CID 0x07\) seq 1 .*payload \[64 00 5A 00\]" -- \
+  "$ctl" sphero decode "8D 3A 12" "01 16 07 01 64 00 5A 00 D6 D8"
+expect "sphero decode bad checksum" 4 "bad checksum: expected 0xD5, got 0xD6" -- "$ctl" sphero decode "8D0A130D00D6D8"
+
 expect "paper quick" 0 "paper experiments: .* x 1 seed\(s\)" -- "$ctl" paper --quick --out "$work/paper/results.md"
 report="$work/paper/results.md"
 if [[ -s "$work/paper/figures/results-tuning-judge-sphero.svg" ]] && grep -q "built-in rater" "$report" &&
