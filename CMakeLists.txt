@@ -4,6 +4,7 @@ project(comot VERSION 0.1.0 LANGUAGES CXX)
 option(COMOT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(COMOT_BUILD_BENCH "Build the Google Benchmark targets" ON)
 option(COMOT_BUILD_GATEWAYS "Build the Bullet-based robot gateway plugins (Pioneer 3-DX)" ON)
+option(COMOT_BUILD_BLUETOOTH "Build the Sphero BOLT Bluetooth LE transport (BlueZ over D-Bus, sdbus-c++)" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
