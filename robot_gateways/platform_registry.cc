@@ -7,6 +7,10 @@
 #ifdef COMOT_WITH_PIONEER
 #include "robot_gateways/pioneer_sim/pioneer_swarm.h"
 #endif
+#ifdef COMOT_WITH_BLUETOOTH
+#include "robot_gateways/sphero/ble/bluez_transport.h"
+#include "robot_gateways/sphero/bolt/ble_bolt_fleet.h"
+#endif
 
 namespace comot {
 
@@ -36,6 +40,42 @@ Result<const RegisteredPlatform*> FindPlatform(std::string_view name) {
   known += " (this build has no Bullet gateways)";
 #endif
   return Status::NotFound("unknown platform '" + std::string(name) + "' (known: " + known + ")");
+}
+
+#ifdef COMOT_WITH_BLUETOOTH
+namespace {
+
+// Three BOLTs through BlueZ, run by the same lab controller as the simulation (sphero_swarm.h).
+Result<std::unique_ptr<SwarmPlatform>> ConnectBolts(const RobotConnection& connection) {
+  Result<std::unique_ptr<sphero::BluezTransport>> transport = sphero::BluezTransport::Open(connection.bus_address);
+  if (!transport.ok()) return transport.status();
+  sphero::BleFleetOptions options;
+  options.discovery.addresses = connection.addresses;
+  options.discovery.wanted = static_cast<size_t>(SpheroPlatform().agent_count);
+  options.min_battery_volts = connection.min_battery_volts;
+  Result<std::unique_ptr<sphero::BleBoltFleet>> fleet =
+      sphero::BleBoltFleet::Open(std::shared_ptr<sphero::BoltTransport>(std::move(*transport)), options);
+  if (!fleet.ok()) return fleet.status();
+  return std::unique_ptr<SwarmPlatform>(std::make_unique<SpheroSwarm>(std::move(*fleet)));
+}
+
+}  // namespace
+#endif
+
+const std::vector<RegisteredRobots>& RegisteredRobotPlatforms() {
+  static const std::vector<RegisteredRobots> robots = {
+#ifdef COMOT_WITH_BLUETOOTH
+      {"spherobolt", "3 Sphero BOLTs over Bluetooth LE (BlueZ), the lab controller of spherobolt-sim", ConnectBolts},
+#endif
+  };
+  return robots;
+}
+
+const RegisteredRobots* FindRobotPlatform(std::string_view name) {
+  for (const RegisteredRobots& robots : RegisteredRobotPlatforms()) {
+    if (robots.name == name) return &robots;
+  }
+  return nullptr;
 }
 
 }  // namespace comot

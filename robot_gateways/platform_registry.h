@@ -28,4 +28,22 @@ const std::vector<RegisteredPlatform>& RegisteredPlatforms();
 // NOT_FOUND naming the known platforms when neither a name nor an alias matches.
 Result<const RegisteredPlatform*> FindPlatform(std::string_view name);
 
+// How a gateway reaches real robots.
+struct RobotConnection {
+  std::vector<std::string> addresses;  // the robots' Bluetooth addresses; empty: the first ones seen by name
+  std::string bus_address;             // BlueZ's D-Bus; empty: the system bus
+  double min_battery_volts = 3.6;      // a robot below this is refused, by name
+};
+
+// Real robots a gateway can drive (only comot-gateway: experiments and comotctl run simulations).
+// Connecting can fail — no robot found, a handshake unanswered, a flat battery — with a message
+// naming the robot and the step. Empty in builds without COMOT_BUILD_BLUETOOTH.
+struct RegisteredRobots {
+  std::string name;
+  std::string description;
+  std::function<Result<std::unique_ptr<SwarmPlatform>>(const RobotConnection&)> connect;
+};
+const std::vector<RegisteredRobots>& RegisteredRobotPlatforms();
+const RegisteredRobots* FindRobotPlatform(std::string_view name);  // null when there is none
+
 }  // namespace comot

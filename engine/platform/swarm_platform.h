@@ -1,5 +1,5 @@
 // SwarmPlatform: a swarm that can be told a configuration and run for a number of control ticks —
-// boids, a simulated robot swarm, or (later) real robots behind a gateway. Transfer experiments and
+// boids, a simulated robot swarm, or real robots behind a gateway. Transfer experiments and
 // gateways run the same code over this interface (the ARGoS idea: robots and physics engines as
 // plugins behind one interface).
 #pragma once
@@ -35,6 +35,11 @@ class SwarmPlatform {
   // Applies `params` (within the description's bounds) and continues the running swarm for `ticks`
   // control ticks, returning the state after each tick.
   virtual Trajectory Run(const SwarmParams& params, int ticks) = 0;
+  // Real robots can be lost (a dropped radio link, a flat battery): then why, naming the robot, and
+  // the frames Run returned since are not to be trusted. Simulations are always healthy.
+  virtual Status health() const { return Status::Ok(); }
+  // Stops the robots where they are: after a run, a failure or a cancellation.
+  virtual void Stop() {}
 };
 
 // How callers run a configuration on a platform without owning it: a simulation here, a gateway

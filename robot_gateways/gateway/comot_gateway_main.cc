@@ -47,6 +47,7 @@ struct Flags {
   std::string spool;
   std::size_t max_spooled = 4096;
   std::string log_level = "info";
+  RobotConnection robots;  // --platform spherobolt
   // record and tune-live
   std::string preset;
   std::string params;  // "Ws=0.2,Rs=0.8" over the preset
@@ -107,8 +108,12 @@ int BadFlags(const std::string& message) {
 Setup Prepare(const Flags& f) {
   Setup setup;
   Result<const RegisteredPlatform*> platform = FindPlatform(f.platform);
-  if (!platform.ok()) {
-    setup.exit_code = BadFlags("--platform: " + platform.status().message());
+  const RegisteredRobots* robots = FindRobotPlatform(f.platform);
+  if (!platform.ok() && robots == nullptr) {
+    std::string real;
+    for (const RegisteredRobots& r : RegisteredRobotPlatforms()) real += ", " + r.name;
+    setup.exit_code = BadFlags("--platform: " + platform.status().message() +
+                               (real.empty() ? "" : "; real robots: " + real.substr(2)));
     return setup;
   }
   Result<double> speed = ParseSpeed(f.speed);
@@ -116,8 +121,8 @@ Setup Prepare(const Flags& f) {
     setup.exit_code = BadFlags(speed.status().message());
     return setup;
   }
-  if (!(*platform)->simulated && *speed != 1.0) {
-    setup.exit_code = BadFlags((*platform)->name + " drives real robots, which run only in real time");
+  if (robots != nullptr && *speed != 1.0) {
+    setup.exit_code = BadFlags(robots->name + " drives real robots, which run only in real time");
     return setup;
   }
   Result<contract::ClientChannel> channel = contract::ClientChannel::Open(f.channel);
@@ -135,7 +140,17 @@ Setup Prepare(const Flags& f) {
     spdlog::warn("spool {}: record at byte {}: {}; the other records are kept", f.spool, problem.offset, problem.what);
   }
   if ((*spool)->size() > 0) spdlog::info("spool {}: {} windows to resend", f.spool, (*spool)->size());
-  setup.swarm = (*platform)->make();
+  if (robots != nullptr) {
+    Result<std::unique_ptr<SwarmPlatform>> connected = robots->connect(f.robots);
+    if (!connected.ok()) {
+      std::cerr << "comot-gateway: " << robots->name << ": " << connected.status().message() << "\n";
+      setup.exit_code = contract::exit_code::kOther;
+      return setup;
+    }
+    setup.swarm = std::move(*connected);
+  } else {
+    setup.swarm = (*platform)->make();
+  }
   setup.speed = *speed;
   setup.channel = std::move(*channel);
   setup.spool = std::move(*spool);
@@ -329,6 +344,7 @@ int main(int argc, char** argv) {
                "streams their telemetry, losing nothing across reconnects and restarts"};
   std::string platforms;
   for (const comot::RegisteredPlatform& p : comot::RegisteredPlatforms()) platforms += "\n  " + p.name + ": " + p.description;
+  for (const comot::RegisteredRobots& r : comot::RegisteredRobotPlatforms()) platforms += "\n  " + r.name + ": " + r.description;
   app.add_option("--platform", f.platform, "The swarm to drive:" + platforms)->required();
   app.add_option("--gateway-id", f.gateway_id, "Stable id of this gateway (1-128 printable characters)")->required();
   app.add_option("--server", f.channel.address, "comotd's gRPC address HOST:PORT")->envname("COMOT_SERVER")->capture_default_str();
@@ -345,6 +361,10 @@ int main(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
   app.add_option("--log-level", f.log_level, "trace, debug, info, warn, error")->capture_default_str();
+  app.add_option("--bolt", f.robots.addresses, "spherobolt: a robot's Bluetooth address (repeat; default: the first SB-… seen)");
+  app.add_option("--bluez-bus", f.robots.bus_address, "spherobolt: BlueZ's D-Bus address (default: the system bus)");
+  app.add_option("--min-battery", f.robots.min_battery_volts, "spherobolt: refuse a robot below this many volts")
+      ->capture_default_str();
   app.require_subcommand(0, 1);
   const auto configuration = [&f](CLI::App* mode) {
     mode->fallthrough();  // the connection flags may follow the mode

@@ -46,10 +46,16 @@ RunReport ExecuteRun(SwarmPlatform& swarm, const v1::RunJob& job, const RunPacin
       break;
     }
     Trajectory step = swarm.Run(*params, 1);
+    if (Status healthy = swarm.health(); !healthy.ok()) {
+      // A lost robot's frames are not telemetry: the window in progress is dropped, the rest stop.
+      swarm.Stop();
+      return Failed("after " + std::to_string(report.robot_seconds) + " s of robot time: " + healthy.message());
+    }
     for (TrajectoryFrame& frame : step.frames) window.push_back(std::move(frame));
     report.robot_seconds = (tick + 1) * platform.tick_seconds;
     if (static_cast<int>(window.size()) >= window_ticks || tick + 1 == ticks) {
       if (Status kept = sink(std::move(window)); !kept.ok()) {
+        swarm.Stop();
         report.outcome = v1::RunResult::FAILED;
         report.message = kept.message();
         return report;
@@ -62,6 +68,7 @@ RunReport ExecuteRun(SwarmPlatform& swarm, const v1::RunJob& job, const RunPacin
                                                   std::chrono::duration<double>(report.robot_seconds / pacing.speed)));
     }
   }
+  swarm.Stop();
   // Frames of a cancelled run's partial window still happened on the robots: keep them.
   if (!window.empty()) {
     if (Status kept = sink(std::move(window)); kept.ok()) ++report.windows;

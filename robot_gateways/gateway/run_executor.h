@@ -33,8 +33,9 @@ struct RunReport {
 using WindowSink = std::function<Status(std::vector<TrajectoryFrame> frames)>;
 
 // FAILED before the robots move when the parameters are left out or outside the platform's bounds
-// (naming the parameter), or the job's length is not a positive number of ticks; CANCELLED when
-// `cancelled()` turns true (checked every tick).
+// (naming the parameter), or the job's length is not a positive number of ticks; FAILED with the
+// swarm's reason as soon as it is unhealthy (a robot lost); CANCELLED when `cancelled()` turns true
+// (checked every tick). However the run ends, the robots are stopped (SwarmPlatform::Stop).
 RunReport ExecuteRun(SwarmPlatform& swarm, const v1::RunJob& job, const RunPacing& pacing,
                      const std::function<bool()>& cancelled, const WindowSink& sink);
 

@@ -25,8 +25,14 @@ class CountingSwarm : public SwarmPlatform {
     ticks_run += ticks;
     return swarm_.Run(params, ticks);
   }
+  Status health() const override {
+    return ticks_run >= lost_after_ticks ? Status::FailedPrecondition("SB-2 lost its Bluetooth link") : Status::Ok();
+  }
+  void Stop() override { ++stops; }
   int resets = 0;
   int ticks_run = 0;
+  int stops = 0;
+  int lost_after_ticks = 1 << 30;
 
  private:
   SpheroSwarm swarm_;
@@ -133,6 +139,31 @@ TEST(RunExecutor, AWindowTheGatewayCannotKeepFailsTheRun) {
   EXPECT_EQ(report.outcome, v1::RunResult::FAILED);
   EXPECT_EQ(report.message, "spool closed");
   EXPECT_EQ(swarm.ticks_run, 10);
+}
+
+TEST(RunExecutor, ALostRobotFailsTheRunWithItsReasonAndStopsTheOthers) {
+  CountingSwarm swarm;
+  swarm.lost_after_ticks = 15;
+  int frames_kept = 0;
+  const RunReport report = ExecuteRun(swarm, Job(Flocking(), 20.0), kMax, [] { return false; },
+                                      [&](std::vector<TrajectoryFrame> frames) {
+                                        frames_kept += static_cast<int>(frames.size());
+                                        return Status::Ok();
+                                      });
+  EXPECT_EQ(report.outcome, v1::RunResult::FAILED);
+  EXPECT_THAT(report.message, HasSubstr("SB-2 lost its Bluetooth link"));
+  EXPECT_THAT(report.message, HasSubstr("after 3.5"));  // 14 healthy ticks of 0.25 s
+  EXPECT_EQ(frames_kept, 10);  // the window the loss fell into is not telemetry
+  EXPECT_EQ(swarm.stops, 1);
+}
+
+TEST(RunExecutor, EveryEndingStopsTheRobots) {
+  CountingSwarm swarm;
+  ExecuteRun(swarm, Job(Flocking(), 2.5), kMax, [] { return false; }, [](std::vector<TrajectoryFrame>) { return Status::Ok(); });
+  EXPECT_EQ(swarm.stops, 1);
+  ExecuteRun(swarm, Job(Flocking(), 20.0), kMax, [&] { return swarm.ticks_run >= 12; },
+             [](std::vector<TrajectoryFrame>) { return Status::Ok(); });
+  EXPECT_EQ(swarm.stops, 2);
 }
 
 TEST(RunExecutor, WithoutResetTheSwarmContinuesWhereItIs) {

@@ -38,39 +38,35 @@ PlatformDescription SpheroPlatform() {
                          .contact_distance = 8.5}};
 }
 
-SpheroSwarm::SpheroSwarm(SpheroSwarmOptions options) : description_(SpheroPlatform()), options_(options) {
+SpheroSwarm::SpheroSwarm(SpheroSwarmOptions options)
+    : SpheroSwarm(std::make_unique<SimulatedBoltFleet>(SpheroPlatform().agent_count, SpheroPlatform().arena_width / 100.0,
+                                                       SpheroPlatform().arena_height / 100.0, options.robot,
+                                                       options.substep_seconds),
+                  options) {}
+
+SpheroSwarm::SpheroSwarm(std::unique_ptr<BoltFleet> fleet, SpheroSwarmOptions options)
+    : description_(SpheroPlatform()), options_(options), fleet_(std::move(fleet)) {
   Reset(1);
 }
 
 void SpheroSwarm::Reset(uint64_t seed) {
+  // One stream for the placement and then the controller's probabilistic rules (Ps, Pc, Pa).
   rng_ = Rng(seed);
-  robots_.clear();
-  offset_x_.clear();
-  offset_y_.clear();
-  const double width = description_.arena_width / 100.0, height = description_.arena_height / 100.0;
-  while (static_cast<int>(robots_.size()) < description_.agent_count) {
-    const double x = rng_.Uniform(0.3, width - 0.3), y = rng_.Uniform(0.3, height - 0.3);
-    bool clear = true;
-    for (size_t j = 0; j < robots_.size(); ++j) clear = clear && std::hypot(x - offset_x_[j], y - offset_y_[j]) > 0.3;
-    if (!clear) continue;
-    robots_.emplace_back(x, y, rng_.Uniform(0.0, 360.0), options_.robot, rng_.Next());
-    robots_.back().ResetLocator();
-    offset_x_.push_back(x);
-    offset_y_.push_back(y);
-  }
+  starts_ = fleet_->Place(rng_);
   seconds_ = 0.0;
 }
 
 TrajectoryFrame SpheroSwarm::Observe() const {
   TrajectoryFrame frame;
   frame.seconds = seconds_;
-  frame.swarm.Resize(robots_.size());
-  frame.heading.resize(robots_.size());
+  frame.swarm.Resize(fleet_->size());
+  frame.heading.resize(fleet_->size());
   const double speed_units = 255.0 / options_.robot.top_speed;
-  for (size_t i = 0; i < robots_.size(); ++i) {
-    const SpheroReport r = robots_[i].Report();
-    frame.swarm.x[i] = 100.0 * (offset_x_[i] + r.x);
-    frame.swarm.y[i] = 100.0 * (offset_y_[i] + r.y);
+  const std::vector<SpheroReport> reports = fleet_->Sense();
+  for (size_t i = 0; i < reports.size(); ++i) {
+    const SpheroReport& r = reports[i];
+    frame.swarm.x[i] = 100.0 * (starts_[i].x + r.x);
+    frame.swarm.y[i] = 100.0 * (starts_[i].y + r.y);
     frame.swarm.vx[i] = speed_units * r.vx;
     frame.swarm.vy[i] = speed_units * r.vy;
     frame.heading[i] = (90.0 - r.yaw_degrees) / kDegrees;  // to radians counter-clockwise from +x
@@ -93,20 +89,17 @@ double SpheroSwarm::VirtualWall(double x_cm, double y_cm, double heading_degrees
 Trajectory SpheroSwarm::Run(const SwarmParams& params, int ticks) {
   Trajectory trajectory;
   const double tick = description_.tick_seconds;
-  const int substeps = std::max(1, static_cast<int>(std::lround(tick / options_.substep_seconds)));
   for (int t = 0; t < ticks; ++t) {
     const TrajectoryFrame now = Observe();
     extractor_.Compute(now.swarm, RadiiOf(params), &features_);
-    for (size_t i = 0; i < robots_.size(); ++i) {
+    for (size_t i = 0; i < fleet_->size(); ++i) {
       const Velocity v = DesiredVelocity(features_.data() + i * kRawFeatureCount, params, rng_);
       const double speed = std::hypot(v.x, v.y);
       const double heading = WrapDegrees(std::atan2(v.x, v.y) * kDegrees);
-      robots_[i].DriveWithHeading(static_cast<int>(std::lround(std::min(speed, 255.0))),
-                                  static_cast<int>(std::lround(VirtualWall(now.swarm.x[i], now.swarm.y[i], heading))) % 360);
+      fleet_->Drive(i, static_cast<int>(std::lround(std::min(speed, 255.0))),
+                    static_cast<int>(std::lround(VirtualWall(now.swarm.x[i], now.swarm.y[i], heading))) % 360);
     }
-    for (int s = 0; s < substeps; ++s) {
-      for (SpheroBoltModel& robot : robots_) robot.Advance(tick / substeps);
-    }
+    fleet_->Advance(tick);
     seconds_ += tick;
     trajectory.frames.push_back(Observe());
   }

@@ -9,14 +9,19 @@
 // its start pose and the gateway adds that offset, as API v2 cannot set a locator), velocities in
 // speed units (m/s × 255 / top speed), headings as the BOLTs report them. They are what the robots
 // report, drift included — the controller, like the real one, only knows the locators.
+//
+// The robots are a BoltFleet (bolt_fleet.h): the simulated BOLTs by default, real ones over
+// Bluetooth LE with ble/ble_bolt_fleet.h — the same controller for both.
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "engine/common/rng.h"
 #include "engine/features/temporal_features.h"
 #include "engine/platform/swarm_platform.h"
+#include "robot_gateways/sphero/bolt_fleet.h"
 #include "robot_gateways/sphero/sphero_bolt_model.h"
 
 namespace comot {
@@ -33,13 +38,16 @@ struct SpheroSwarmOptions {
 
 class SpheroSwarm : public SwarmPlatform {
  public:
+  // The simulated BOLTs.
   explicit SpheroSwarm(SpheroSwarmOptions options = {});
+  // `fleet` (options.robot and substep_seconds then unused); it must hold agent_count robots.
+  SpheroSwarm(std::unique_ptr<BoltFleet> fleet, SpheroSwarmOptions options = {});
 
   const PlatformDescription& description() const override { return description_; }
   void Reset(uint64_t seed) override;
   Trajectory Run(const SwarmParams& params, int ticks) override;
-
-  const std::vector<SpheroBoltModel>& robots() const { return robots_; }
+  Status health() const override { return fleet_->health(); }
+  void Stop() override { fleet_->Stop(); }
 
  private:
   TrajectoryFrame Observe() const;
@@ -48,8 +56,8 @@ class SpheroSwarm : public SwarmPlatform {
 
   PlatformDescription description_;
   SpheroSwarmOptions options_;
-  std::vector<SpheroBoltModel> robots_;
-  std::vector<double> offset_x_, offset_y_;  // start poses, m: locator (0, 0) in the arena frame
+  std::unique_ptr<BoltFleet> fleet_;
+  std::vector<BoltStart> starts_;  // locator (0, 0) of each robot in the arena frame
   Rng rng_{1};
   FeatureExtractor extractor_;
   std::vector<double> features_;
