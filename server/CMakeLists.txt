@@ -117,4 +117,9 @@ if(COMOT_BUILD_TESTS)
   target_compile_definitions(gateway_process_integration_test PRIVATE
                              COMOT_GATEWAY_BINARY="$<TARGET_FILE:comot-gateway>")
   add_dependencies(gateway_process_integration_test comot-gateway)
+  if(COMOT_BUILD_BLUETOOTH)
+    add_dependencies(gateway_process_integration_test fake-bluez)
+    target_compile_definitions(gateway_process_integration_test PRIVATE
+                               COMOT_FAKE_BLUEZ_BINARY="$<TARGET_FILE:fake-bluez>")
+  endif()
 endif()

@@ -13,6 +13,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#ifdef COMOT_FAKE_BLUEZ_BINARY
+#include "robot_gateways/sphero/ble/private_bus.h"
+#endif
 #include "server/child_process.h"
 #include "server/comotd_test_support.h"
 #include "server/loopback_port.h"
@@ -343,6 +346,40 @@ TEST_F(GatewayProcessTest, TuneLiveRunsTheServersProposalsOnTheRobots) {
   EXPECT_EQ(refused.exit_code(), 3) << refused.err();  // NOT_FOUND
   EXPECT_THAT(refused.err(), HasSubstr("live tuning: NOT_FOUND"));
 }
+
+#ifdef COMOT_FAKE_BLUEZ_BINARY
+// Real BOLTs as a lab's laptop reaches them, with the fake BlueZ in place of the adapter: the
+// gateway process discovers the three robots over D-Bus, connects and checks them, runs a preset in
+// real time under the lab controller and uploads what they streamed.
+TEST_F(GatewayProcessTest, TheBoltGatewayRecordsRealRobotsThroughBluez) {
+  Result<std::unique_ptr<sphero::testing::PrivateBus>> bus = sphero::testing::PrivateBus::Start();
+  ASSERT_TRUE(bus.ok()) << bus.status().message();
+  ChildProcess bluez(COMOT_FAKE_BLUEZ_BINARY, dir_.path(), "fake-bluez",
+                     {"--bus", (*bus)->address(), "--robots", "3", "--split", "7"});
+  ASSERT_TRUE(bluez.WaitForOutput(std::regex("serving 3 BOLTs"), 10s)) << bluez.err();
+  const std::uint64_t sc1_before = Behaviour("SC1").window_count();
+  const auto record = [&](const std::string& speed) {
+    return std::make_unique<ChildProcess>(
+        COMOT_GATEWAY_BINARY, dir_.path(), "record-bolt",
+        std::vector<std::string>{"record", "--platform", "spherobolt", "--bluez-bus", (*bus)->address(), "--gateway-id",
+                                 "bolt-laptop", "--server", address_, "--token-file", token_file_.string(), "--preset",
+                                 "SC1", "--seconds", "5", "--speed", speed, "--upload"});
+  };
+  auto too_fast = record("max");
+  ASSERT_TRUE(too_fast->HasExited(10s));
+  EXPECT_EQ(too_fast->exit_code(), 2);
+  EXPECT_THAT(too_fast->err(), HasSubstr("spherobolt drives real robots, which run only in real time"));
+
+  const auto started = std::chrono::steady_clock::now();
+  auto recorded = record("realtime");
+  ASSERT_TRUE(recorded->HasExited(40s));
+  EXPECT_EQ(recorded->exit_code(), 0) << recorded->err();
+  EXPECT_GE(std::chrono::steady_clock::now() - started, 5s);  // the robots' own time
+  EXPECT_THAT(recorded->err(), HasSubstr("windows 1–2"));     // 5 s of 0.25 s ticks, ten a window
+  EXPECT_THAT(recorded->err(), HasSubstr("uploaded: 2 accepted, 0 duplicate, 0 rejected"));
+  EXPECT_EQ(Behaviour("SC1").window_count(), sc1_before + 2);
+}
+#endif
 
 }  // namespace
 }  // namespace comot::server::testing
