@@ -10,3 +10,4 @@ build=${1:-build}
 "$build/bench/transfer_bench"
 "$build/bench/knowledge_base_bench"
 "$build/bench/server_bench"
+"$build/bench/sphero_link_bench"
