@@ -87,6 +87,17 @@ class BleBoltFleetTest : public ::testing::Test {
         });
   }
 
+  // Three BOLTs behind the fake BlueZ under the lab controller; null (and a test failure) if the
+  // fleet cannot be opened.
+  std::unique_ptr<SpheroSwarm> ThreeBolts(BleBoltFleet** fleet_out) {
+    Serve({Bolt(1), Bolt(2), Bolt(3)});
+    Result<std::unique_ptr<BleBoltFleet>> fleet = Open();
+    EXPECT_TRUE(fleet.ok()) << fleet.status().message();
+    if (!fleet.ok()) return nullptr;
+    *fleet_out = fleet->get();
+    return std::make_unique<SpheroSwarm>(std::move(*fleet));
+  }
+
   std::unique_ptr<PrivateBus> bus_;
   std::unique_ptr<FakeBluez> fake_;
 };
@@ -151,11 +162,10 @@ TEST_F(BleBoltFleetTest, ARobotThatNeverAnswersTheHandshakeIsNamed) {
 }
 
 TEST_F(BleBoltFleetTest, ADroppedLinkFailsTheRunNamingTheRobotThenItIsReconnected) {
-  Serve({Bolt(1), Bolt(2), Bolt(3)});
-  Result<std::unique_ptr<BleBoltFleet>> fleet = Open();
-  ASSERT_TRUE(fleet.ok()) << fleet.status().message();
-  BleBoltFleet* bolts = fleet->get();
-  SpheroSwarm swarm(std::move(*fleet));
+  BleBoltFleet* bolts = nullptr;
+  std::unique_ptr<SpheroSwarm> three = ThreeBolts(&bolts);
+  ASSERT_NE(three, nullptr);
+  SpheroSwarm& swarm = *three;
 
   std::vector<TrajectoryFrame> frames;
   const gateway::RunReport failed = Run(swarm, Job(10.0), &frames, [&](int tick) {
@@ -172,7 +182,10 @@ TEST_F(BleBoltFleetTest, ADroppedLinkFailsTheRunNamingTheRobotThenItIsReconnecte
     std::this_thread::sleep_for(50ms);
   }
   ASSERT_EQ(bolts->reconnects(), 1);
-  std::this_thread::sleep_for(300ms);  // its stream resumes
+  for (auto deadline = std::chrono::steady_clock::now() + 5s;
+       !bolts->session(1).latest() && std::chrono::steady_clock::now() < deadline;) {
+    std::this_thread::sleep_for(20ms);  // until its stream resumes
+  }
   frames.clear();
   const gateway::RunReport again = Run(swarm, Job(2.5), &frames);
   EXPECT_EQ(again.outcome, v1::RunResult::COMPLETED) << again.message;
@@ -180,11 +193,10 @@ TEST_F(BleBoltFleetTest, ADroppedLinkFailsTheRunNamingTheRobotThenItIsReconnecte
 }
 
 TEST_F(BleBoltFleetTest, ACorruptedNotificationIsCountedAndTheRunGoesOn) {
-  Serve({Bolt(1), Bolt(2), Bolt(3)});
-  Result<std::unique_ptr<BleBoltFleet>> fleet = Open();
-  ASSERT_TRUE(fleet.ok()) << fleet.status().message();
-  BleBoltFleet* bolts = fleet->get();
-  SpheroSwarm swarm(std::move(*fleet));
+  BleBoltFleet* bolts = nullptr;
+  std::unique_ptr<SpheroSwarm> three = ThreeBolts(&bolts);
+  ASSERT_NE(three, nullptr);
+  SpheroSwarm& swarm = *three;
   std::vector<TrajectoryFrame> frames;
   const gateway::RunReport report = Run(swarm, Job(2.5), &frames, [&](int tick) {
     if (tick == 3) {
