@@ -26,6 +26,21 @@ add_executable(server_bench server_bench.cc)
 target_link_libraries(server_bench PRIVATE comot_server comot_sphero CLI11::CLI11)
 comot_warnings(server_bench)
 
+# RebuildLibrary and the growth job's store reads over 64 k – 1 M stored telemetry windows (issue 16).
+add_executable(library_rebuild_bench library_rebuild_bench.cc)
+target_link_libraries(library_rebuild_bench PRIVATE comot_service_core comot_sphero benchmark::benchmark)
+comot_warnings(library_rebuild_bench)
+
+# comotd the process under issue 16's load: streams, Tune and /healthz beside them, slow HTTP
+# connections. Its driver is the reliability suite's (tests/reliability/harness), built with the tests.
+if(TARGET comot_reliability_harness)
+  add_executable(load_bench load_bench.cc)
+  target_link_libraries(load_bench PRIVATE comot_reliability_harness CLI11::CLI11)
+  target_compile_definitions(load_bench PRIVATE COMOTD_BINARY="$<TARGET_FILE:comotd>")
+  add_dependencies(load_bench comotd)
+  comot_warnings(load_bench)
+endif()
+
 if(COMOT_BUILD_GATEWAYS)
   add_executable(gateway_bench gateway_bench.cc)
   target_link_libraries(gateway_bench PRIVATE comot_server comot_gateway_runtime comot_pioneer_sim comot_bundled_data

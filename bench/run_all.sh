@@ -11,3 +11,4 @@ build=${1:-build}
 "$build/bench/knowledge_base_bench"
 "$build/bench/server_bench"
 "$build/bench/sphero_link_bench"
+"$build/bench/load_bench"

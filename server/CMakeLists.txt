@@ -19,6 +19,7 @@ add_library(comot_server_infra STATIC
   auth.cc
   civetweb_tls.cc
   grpc_metrics_interceptor.cc
+  grpc_payload_interceptor.cc
   grpc_server.cc
   http_router.cc
   http_server.cc
@@ -28,6 +29,10 @@ add_library(comot_server_infra STATIC
   operational_routes.cc
   server_options.cc
   signals.cc
+  stream_limits.cc
+  stream_reactor.cc
+  stream_ticker.cc
+  work_pool.cc
 )
 target_include_directories(comot_server_infra PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(comot_server_infra
@@ -121,6 +126,7 @@ if(COMOT_BUILD_TESTS)
 
   comot_integration_test(api_integration_test)
   comot_integration_test(growth_integration_test)
+  comot_integration_test(hostile_clients_integration_test)
   comot_integration_test(comotd_process_integration_test)
   add_dependencies(comotd_process_integration_test comotd)
   comot_integration_test(gateway_process_integration_test)

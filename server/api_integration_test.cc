@@ -2,8 +2,20 @@
 // HTTP twin, streams (Upload, TuneLive) work end to end, each error class comes back with the right
 // code on both front ends and changes nothing, mutating calls need the token, telemetry retries are
 // idempotent, and the metrics count what happened.
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <iterator>
 #include <limits>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -303,9 +315,6 @@ TEST_F(ApiTest, InvalidArgumentNamesTheFieldOnBothFrontEnds) {
   window.mutable_frames(3)->mutable_robots()->RemoveLast();
   expect_invalid(window, "frames[3].robots has 2 entries, platform spherobolt has 3 agents");
 
-  window = Window(sc1, "bad", 1, 4097);
-  expect_invalid(window, "frames has 4097 frames, more than the 4096");
-
   window = Window(sc1, "bad", 1);
   *window.mutable_params() = sc1.params();
   window.mutable_params()->clear_rs();
@@ -338,7 +347,13 @@ TEST_F(ApiTest, InvalidArgumentNamesTheFieldOnBothFrontEnds) {
   v1::LibraryVersion version;
   status = library_->RebuildLibrary(Context().get(), rebuild, &version);
   EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
-  EXPECT_THAT(status.error_message(), HasSubstr("view: 'raw13' is not one of"));
+  EXPECT_THAT(status.error_message(), HasSubstr("view: 'raw13' is not one of recognition, raw12"));
+  ExpectSameAnswer(status, version, Http("POST", "/v1/platforms/spherobolt/libraries:rebuild", Body(rebuild)));
+  // The contract does not offer DESIGN's seven-feature view: no knowledge base of comotd reads it.
+  rebuild.set_view("recognition7");
+  status = library_->RebuildLibrary(Context().get(), rebuild, &version);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(status.error_message(), "view: 'recognition7' is not one of recognition, raw12");
   ExpectSameAnswer(status, version, Http("POST", "/v1/platforms/spherobolt/libraries:rebuild", Body(rebuild)));
   rebuild.set_view("");
   rebuild.set_configuration("affine");
@@ -353,6 +368,11 @@ TEST_F(ApiTest, InvalidArgumentNamesTheFieldOnBothFrontEnds) {
   status = library_->GrowLibrary(Context().get(), grow, &job);
   EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
   EXPECT_THAT(status.error_message(), HasSubstr("verification: 'trust_me' is not one of ground_truth, none"));
+  ExpectSameAnswer(status, job, Http("POST", "/v1/platforms/spherobolt/libraries:grow", Body(grow)));
+  grow.set_verification("");
+  grow.set_view("recognition7");
+  status = library_->GrowLibrary(Context().get(), grow, &job);
+  EXPECT_EQ(status.error_message(), "view: 'recognition7' is not one of recognition, raw12");
   ExpectSameAnswer(status, job, Http("POST", "/v1/platforms/spherobolt/libraries:grow", Body(grow)));
 
   // A misspelt JSON field is refused rather than ignored.
@@ -662,8 +682,229 @@ TEST_F(ApiTest, MetricsCountWhatHappened) {
   EXPECT_THAT(metrics.body, HasSubstr("comot_tune_steps_count 1"));
   EXPECT_THAT(metrics.body, HasSubstr(R"(comot_library_version{platform="spherobolt"} 1)"));
   EXPECT_THAT(metrics.body, HasSubstr(R"(comot_library_behaviours{label="collective",platform="spherobolt"} 6)"));
+  EXPECT_THAT(metrics.body, HasSubstr("# HELP comot_library_behaviours Behaviours the platform's active transfer "
+                                      "library was built from, by label (random, collective)"));
   EXPECT_THAT(metrics.body, HasSubstr(R"(comot_jobs{state="running"} 0)"));
   EXPECT_EQ(Http("GET", "/readyz", "", "").status, 200);
+}
+
+// comot_library_behaviours is what its help says: the active library's counts. A window filed under a
+// new collective behaviour changes what is stored, not the gauge, until a library is built with it.
+TEST_F(ApiTest, TheLibraryBehaviourGaugeCountsTheActiveLibrary) {
+  SetUpLibrary();
+  v1::TelemetryWindow novel = Window(Behaviour("SC1"), "novel", 1);
+  *novel.mutable_params() = Behaviour("SC1").params();
+  novel.mutable_params()->set_ws(0.123456);
+  novel.set_label(v1::LABEL_COLLECTIVE);
+  v1::WindowAck ack;
+  ASSERT_TRUE(telemetry_->UploadWindow(Context().get(), novel, &ack).ok());
+  v1::GetPlatformRequest get;
+  get.set_platform(std::string(kSphero));
+  v1::Platform sphero;
+  ASSERT_TRUE(library_->GetPlatform(Context().get(), get, &sphero).ok());
+  EXPECT_EQ(sphero.behaviours().collective(), 7u);
+  const std::string gauge = R"(comot_library_behaviours{label="collective",platform="spherobolt"} )";
+  EXPECT_THAT(Http("GET", "/metrics", "", "").body, HasSubstr(gauge + "6\n"));
+  Rebuild();
+  EXPECT_THAT(Http("GET", "/metrics", "", "").body, HasSubstr(gauge + "7\n"));
+}
+
+// Issue 16: each of these forged documents became a library version, and tuning through the first
+// changed Tune's answer. Now each is INVALID_ARGUMENT naming the field, on both front ends, and
+// nothing is stored; the honest export still imports.
+TEST_F(ApiTest, ForgedLibraryImportsAreRefusedNamingTheFieldAndStoreNothing) {
+  SetUpLibrary();
+  v1::ExportLibraryRequest export_request;
+  export_request.set_platform(std::string(kSphero));
+  v1::ExportLibraryResponse exported;
+  ASSERT_TRUE(library_->ExportLibrary(Context().get(), export_request, &exported).ok());
+  v1::TuneResponse before;
+  ASSERT_TRUE(tuning_->Tune(Context().get(), TuneOf("SR1"), &before).ok());
+
+  const std::vector<std::pair<std::function<void(nlohmann::json&)>, std::string>> forgeries = {
+      {[](auto& j) { j["features_r2b"]["features"][3]["source_stats"]["mean"] = 1e308; },
+       "library_json: features_r2b.features[3].source_stats.mean must be a finite number within ±3.40282e+38, got "
+       "1e+308"},
+      {[](auto& j) {
+         nlohmann::json& stats = j["features_r2b"]["features"][0]["target_stats"];
+         stats["min"] = stats["max"].get<double>() + 1;
+       },
+       "library_json: features_r2b.features[0].target_stats.min"},
+      {[](auto& j) { j["bins"] = 0; }, "library_json: bins must be within [2, 4096], got 0"},
+      {[](auto& j) { j["features_r2b"]["bins"] = 1'000'000'000; },
+       "library_json: features_r2b.bins must be within [2, 4096], got 1000000000"},
+      {[](auto& j) { j["smoothing"] = -1; }, "library_json: smoothing must be within (0, 1e+06], got -1"},
+  };
+  v1::ImportLibraryRequest request;
+  request.set_platform(std::string(kSphero));
+  request.set_activate(true);
+  for (const auto& [forge, message] : forgeries) {
+    SCOPED_TRACE(message);
+    nlohmann::json forged = nlohmann::json::parse(exported.library_json());
+    forge(forged);
+    request.set_library_json(forged.dump());
+    v1::LibraryVersion version;
+    const grpc::Status status = library_->ImportLibrary(Context().get(), request, &version);
+    EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+    EXPECT_THAT(status.error_message(), HasSubstr(message));
+    ExpectSameAnswer(status, version, Http("POST", "/v1/platforms/spherobolt/libraries:import", Body(request)));
+  }
+  v1::ListLibraryVersionsRequest list;
+  list.set_platform(std::string(kSphero));
+  v1::ListLibraryVersionsResponse versions;
+  ASSERT_TRUE(library_->ListLibraryVersions(Context().get(), list, &versions).ok());
+  EXPECT_EQ(versions.versions_size(), 1);
+  v1::TuneResponse after;
+  ASSERT_TRUE(tuning_->Tune(Context().get(), TuneOf("SR1"), &after).ok());
+  EXPECT_EQ(Without(Json(after), {"seconds"}), Without(Json(before), {"seconds"}));
+
+  request.set_library_json(exported.library_json());
+  v1::LibraryVersion imported;
+  ASSERT_TRUE(library_->ImportLibrary(Context().get(), request, &imported).ok());
+  EXPECT_EQ(imported.version(), 2);
+}
+
+// A window holds 1–4096 frames (types.proto, TelemetryWindow.frames): the longest is stored, one
+// frame more is refused naming the limit, on both front ends.
+TEST_F(ApiTest, AWindowHoldsAtMost4096FramesOnBothFrontEnds) {
+  const v1::Behaviour sc1 = Behaviour("SC1");
+  v1::TelemetryWindow longest = Window(sc1, "long", 1, 4096);
+  v1::WindowAck ack;
+  ASSERT_TRUE(telemetry_->UploadWindow(Context().get(), longest, &ack).ok());
+  EXPECT_EQ(ack.result(), v1::WindowAck::ACCEPTED);
+  longest.set_sequence(2);
+  const TestHttpResponse http = Http("POST", "/v1/platforms/spherobolt/windows", Body(longest));
+  ASSERT_EQ(http.status, 200) << http.body;
+  EXPECT_EQ(nlohmann::json::parse(http.body)["result"], "ACCEPTED");
+
+  const v1::TelemetryWindow too_long = Window(sc1, "long", 3, 4097);
+  const grpc::Status status = telemetry_->UploadWindow(Context().get(), too_long, &ack);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(status.error_message(), "frames has 4097 frames, more than the 4096 a window may hold");
+  ExpectSameAnswer(status, ack, Http("POST", "/v1/platforms/spherobolt/windows", Body(too_long)));
+  EXPECT_EQ(Behaviour("SC1").window_count(), 2u);
+}
+
+// Sequences start at 1 (types.proto, TelemetryWindow.sequence): 0 is refused whichever way it comes,
+// and nothing of the sender is stored.
+TEST_F(ApiTest, SequenceZeroIsRefusedOnEveryPath) {
+  const v1::TelemetryWindow zero = Window(Behaviour("SC1"), "zero", 0);
+  v1::WindowAck ack;
+  const grpc::Status status = telemetry_->UploadWindow(Context().get(), zero, &ack);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_THAT(status.error_message(), HasSubstr("sequence must be at least 1"));
+  ExpectSameAnswer(status, ack, Http("POST", "/v1/platforms/spherobolt/windows", Body(zero)));
+  const v1::UploadSummary summary = Upload({zero});
+  ASSERT_EQ(summary.acks_size(), 1);
+  EXPECT_EQ(summary.acks(0).result(), v1::WindowAck::REJECTED);
+  EXPECT_EQ(summary.acks(0).message(), status.error_message());
+  v1::GetSenderRequest sender_request;
+  sender_request.set_gateway_id("zero");
+  v1::Sender sender;
+  ASSERT_TRUE(telemetry_->GetSender(Context().get(), sender_request, &sender).ok());
+  EXPECT_EQ(sender.last_sequence(), 0u);
+  EXPECT_EQ(Behaviour("SC1").window_count(), 0u);
+}
+
+// A new platform's length_unit is one of the contract's (types.proto): another is INVALID_ARGUMENT
+// naming the field and the accepted units, and creates nothing.
+TEST_F(ApiTest, ANewPlatformNamesALengthUnitTheContractKnows) {
+  v1::GetPlatformRequest get;
+  get.set_platform(std::string(kSphero));
+  v1::Platform sphero;
+  ASSERT_TRUE(library_->GetPlatform(Context().get(), get, &sphero).ok());
+  v1::CreatePlatformRequest create;
+  *create.mutable_description() = sphero.description();
+  create.mutable_description()->set_name("rover");
+  create.mutable_description()->set_length_unit("furlong");
+  v1::Platform platform;
+  const grpc::Status status = library_->CreatePlatform(Context().get(), create, &platform);
+  EXPECT_EQ(status.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(status.error_message(), "description.length_unit 'furlong' must be one of m, cm, mm, boid");
+  ExpectSameAnswer(status, platform, Http("POST", "/v1/platforms", Body(create)));
+  get.set_platform("rover");
+  EXPECT_EQ(library_->GetPlatform(Context().get(), get, &platform).error_code(), grpc::StatusCode::NOT_FOUND);
+
+  create.mutable_description()->set_length_unit("mm");
+  ASSERT_TRUE(library_->CreatePlatform(Context().get(), create, &platform).ok());
+  EXPECT_EQ(platform.description().length_unit(), "mm");
+}
+
+// protobuf's JSON parser would read `"robots": [[r], [r], [r]]` as three robots; the HTTP front end
+// refuses a list inside a repeated field's list, naming where, and stores nothing.
+TEST_F(ApiTest, NestedJsonListsAreRefusedNamingTheField) {
+  nlohmann::json window = nlohmann::json::parse(Body(Window(Behaviour("SC1"), "nested", 1)));
+  nlohmann::json nested = nlohmann::json::array();
+  for (const nlohmann::json& robot : window["frames"][2]["robots"]) nested.push_back(nlohmann::json::array({robot}));
+  window["frames"][2]["robots"] = nested;
+  TestHttpResponse http = Http("POST", "/v1/platforms/spherobolt/windows", window.dump());
+  EXPECT_EQ(http.status, 400);
+  EXPECT_EQ(nlohmann::json::parse(http.body)["message"],
+            "frames[2].robots[0] is a list inside the list 'robots': a repeated field takes one flat list of its values");
+  EXPECT_EQ(Behaviour("SC1").window_count(), 0u);
+
+  nlohmann::json tune = nlohmann::json::parse(Body(TuneOf("SR1")));
+  tune["recentFrames"] = nlohmann::json::array({window["frames"][0]["robots"]});
+  http = Http("POST", "/v1/platforms/spherobolt:tune", tune.dump());
+  EXPECT_EQ(http.status, 400);
+  EXPECT_THAT(http.body, HasSubstr("recentFrames[0] is a list inside the list 'recent_frames'"));
+}
+
+// What this process writes to standard output while it lives: where an in-process comotd logs
+// (spdlog's default logger, which lives in the spdlog library, out of a test's reach).
+class CapturedStdout {
+ public:
+  explicit CapturedStdout(std::filesystem::path file) : file_(std::move(file)) {
+    std::fflush(stdout);
+    saved_ = ::dup(STDOUT_FILENO);
+    const int fd = ::open(file_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    ::dup2(fd, STDOUT_FILENO);
+    ::close(fd);
+  }
+  ~CapturedStdout() { Restore(); }
+
+  // Ends the capture.
+  std::string Text() {
+    Restore();
+    std::ifstream in(file_);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  }
+
+ private:
+  void Restore() {
+    if (saved_ < 0) return;
+    std::fflush(stdout);
+    ::dup2(saved_, STDOUT_FILENO);
+    ::close(saved_);
+    saved_ = -1;
+  }
+
+  std::filesystem::path file_;
+  int saved_ = -1;
+};
+
+// A failed login leaves one info line with the method and the caller's address and why it was refused
+// — never the token that was sent, nor the server's.
+TEST_F(ApiTest, RefusedCallsAreLoggedAtInfoWithTheCallerButNeverTheToken) {
+  const std::string forged = "forged-token-0123";
+  CapturedStdout log(dir_.path() / "log.txt");
+  v1::Platform platform;
+  EXPECT_EQ(library_->CreatePlatform(Context(forged).get(), {}, &platform).error_code(),
+            grpc::StatusCode::UNAUTHENTICATED);
+  EXPECT_EQ(Http("POST", "/v1/platforms", "{}", forged).status, 401);
+  EXPECT_EQ(Http("GET", "/v1/platforms", "", "").status, 401);
+  v1::ListPlatformsResponse listed;
+  EXPECT_TRUE(library_->ListPlatforms(Context().get(), {}, &listed).ok());  // the right token: nothing logged
+  const std::string text = log.Text();
+  const auto refused = [](const std::string& rest) { return ::testing::ContainsRegex("info[^\n]*\\] refused " + rest); };
+  EXPECT_THAT(text, refused("[^\n]* from ipv4:127\\.0\\.0\\.1:[0-9]+: invalid bearer token"));
+  EXPECT_THAT(text, refused("comot\\.v1\\.LibraryService/CreatePlatform from [^\n]*: invalid bearer token"));
+  EXPECT_THAT(text, refused("comot\\.v1\\.LibraryService/ListPlatforms from [^\n]*: this server needs a bearer token"));
+  EXPECT_THAT(text, ::testing::Not(HasSubstr(forged)));
+  EXPECT_THAT(text, ::testing::Not(HasSubstr(kToken)));
+  size_t refusals = 0;
+  for (size_t at = text.find("] refused "); at != std::string::npos; at = text.find("] refused ", at + 1)) ++refusals;
+  EXPECT_EQ(refusals, 3u) << text;
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <cctype>
 #include <cstdlib>
+#include <optional>
 
 #include <spdlog/spdlog.h>
 
@@ -32,6 +33,13 @@ grpc::Status Unauthenticated(std::string message) {
   return grpc::Status(grpc::StatusCode::UNAUTHENTICATED, std::move(message));
 }
 
+// The token of an "authorization: Bearer <token>" value, or none for another form.
+std::optional<std::string_view> BearerToken(std::string_view authorization) {
+  constexpr std::string_view kScheme = "bearer ";
+  if (!StartsWithIgnoringCase(authorization, kScheme)) return std::nullopt;
+  return Trim(authorization.substr(kScheme.size()));
+}
+
 }  // namespace
 
 Result<Authenticator> Authenticator::Load(const std::string& token_file, bool allow_anonymous_reads) {
@@ -48,7 +56,16 @@ Result<Authenticator> Authenticator::Load(const std::string& token_file, bool al
   return Authenticator(std::move(*token), allow_anonymous_reads);
 }
 
-grpc::Status Authenticator::Check(Access access, std::string_view authorization) const {
+grpc::Status Authenticator::Check(Access access, std::string_view authorization, const Caller& caller) const {
+  grpc::Status status = Verify(access, authorization);
+  if (!status.ok()) {
+    spdlog::info("refused {} from {}: {}", caller.method.empty() ? "a call" : caller.method,
+                 caller.peer.empty() ? "an unknown peer" : caller.peer, status.error_message());
+  }
+  return status;
+}
+
+grpc::Status Authenticator::Verify(Access access, std::string_view authorization) const {
   if (access == Access::kOpen || (access == Access::kRead && allow_anonymous_reads_)) {
     return grpc::Status::OK;
   }
@@ -63,22 +80,33 @@ grpc::Status Authenticator::Check(Access access, std::string_view authorization)
   if (Trim(authorization).empty()) {
     return Unauthenticated(need + ": send the header 'authorization: Bearer <token>'");
   }
-  constexpr std::string_view kScheme = "bearer ";
-  if (!StartsWithIgnoringCase(authorization, kScheme)) {
-    return Unauthenticated("the authorization header must have the form 'Bearer <token>'");
-  }
-  if (!ConstantTimeEquals(Trim(authorization.substr(kScheme.size())), token_)) {
+  const std::optional<std::string_view> presented = BearerToken(authorization);
+  if (!presented) return Unauthenticated("the authorization header must have the form 'Bearer <token>'");
+  if (!ConstantTimeEquals(*presented, token_)) {
     return Unauthenticated("invalid bearer token");
   }
   return grpc::Status::OK;
 }
 
-grpc::Status Authenticator::Check(Access access, const grpc::ServerContext& context) const {
+namespace {
+
+std::string_view AuthorizationOf(const grpc::ServerContextBase& context) {
   const auto& metadata = context.client_metadata();
   const auto it = metadata.find("authorization");
-  const std::string_view authorization =
-      it == metadata.end() ? std::string_view() : std::string_view(it->second.data(), it->second.size());
-  return Check(access, authorization);
+  return it == metadata.end() ? std::string_view() : std::string_view(it->second.data(), it->second.size());
+}
+
+}  // namespace
+
+grpc::Status Authenticator::Check(Access access, const grpc::ServerContextBase& context,
+                                  std::string_view method) const {
+  const std::string peer = context.peer();
+  return Check(access, AuthorizationOf(context), Caller{method, peer});
+}
+
+bool Authenticator::PresentsToken(const grpc::ServerContextBase& context) const {
+  const std::optional<std::string_view> presented = BearerToken(AuthorizationOf(context));
+  return has_token() && presented && ConstantTimeEquals(*presented, token_);
 }
 
 bool ConstantTimeEquals(std::string_view a, std::string_view b) {

@@ -3,7 +3,8 @@
 // was started with --allow-anonymous-reads. Health, readiness and metrics are always open.
 //
 // The token is compared in constant time and never appears in a log line, error message or
-// metric: errors say only that a token was missing or wrong.
+// metric: errors say only that a token was missing or wrong. Every refusal is logged at info with the
+// method and the caller's address (issue 16), so an operator sees who keeps knocking.
 #pragma once
 
 #include <string>
@@ -23,6 +24,14 @@ enum class Access {
   kMutate,  // always needs the token
 };
 
+// Who made a call, for the line a refused one leaves in the log: the method (its api_methods.h name,
+// the same on both front ends) and the peer address as the transport reports it
+// ("ipv4:127.0.0.1:53120" from gRPC). Either may be empty where a front end does not know it yet.
+struct Caller {
+  std::string_view method;
+  std::string_view peer;
+};
+
 class Authenticator {
  public:
   // The token from `token_file` when given (surrounding whitespace trimmed; an empty file is an
@@ -37,13 +46,22 @@ class Authenticator {
   bool allow_anonymous_reads() const { return allow_anonymous_reads_; }
 
   // Checks the value of an HTTP `Authorization` header (or gRPC `authorization` metadata), "" when
-  // absent. OK, or UNAUTHENTICATED saying what is missing.
-  grpc::Status Check(Access access, std::string_view authorization) const;
+  // absent. OK, or UNAUTHENTICATED saying what is missing; a refusal is logged at info with `caller`
+  // and the reason, never with the header.
+  grpc::Status Check(Access access, std::string_view authorization, const Caller& caller = {}) const;
 
-  // Check() on the `authorization` metadata of a gRPC call. Call it first in every service method.
-  grpc::Status Check(Access access, const grpc::ServerContext& context) const;
+  // Check() on the `authorization` metadata of a gRPC call to `method`, logging the call's peer. Call
+  // it first in every service method.
+  grpc::Status Check(Access access, const grpc::ServerContextBase& context, std::string_view method = {}) const;
+
+  // True when the call carries the right token: it counts against the token's stream limit, not
+  // the anonymous one (stream_limits.h).
+  bool PresentsToken(const grpc::ServerContextBase& context) const;
 
  private:
+  // Check() without the log line.
+  grpc::Status Verify(Access access, std::string_view authorization) const;
+
   std::string token_;
   bool allow_anonymous_reads_ = false;
 };

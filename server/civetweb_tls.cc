@@ -5,6 +5,7 @@
 #include <openssl/ssl.h>
 
 #include <filesystem>
+#include <memory>
 #include <mutex>
 #include <vector>
 
@@ -63,6 +64,12 @@ Status ConfigureTlsContext(void* ssl_ctx, const std::string& cert_file, const st
     return Status::InvalidArgument("TLS key " + key_file + " does not belong to certificate " + cert_file);
   }
   return Status::Ok();
+}
+
+Status CheckTlsFiles(const std::string& cert_file, const std::string& key_file) {
+  std::unique_ptr<SSL_CTX, decltype(&SSL_CTX_free)> context(SSL_CTX_new(TLS_server_method()), &SSL_CTX_free);
+  if (context == nullptr) return Status::Internal("cannot create an OpenSSL context: " + OpenSslError());
+  return ConfigureTlsContext(context.get(), cert_file, key_file);
 }
 
 }  // namespace comot::server

@@ -18,4 +18,8 @@ Status PrepareCivetwebOpenSsl();
 // OpenSSL's reason.
 Status ConfigureTlsContext(void* ssl_ctx, const std::string& cert_file, const std::string& key_file);
 
+// The same checks on a context of its own, for a front end whose TLS library reports a bad file
+// only as a failure to start (gRPC's BuildAndStart returns null, as for an address in use).
+Status CheckTlsFiles(const std::string& cert_file, const std::string& key_file);
+
 }  // namespace comot::server

@@ -12,6 +12,8 @@
 namespace comot::server {
 namespace {
 
+constexpr int kStreamWorkThreads = 4;
+
 // The address as listened, with the port the system chose when the flag said 0.
 std::string BoundAddress(const std::string& listen, int port) {
   if (listen.starts_with("unix:")) return listen;
@@ -40,13 +42,13 @@ Result<std::unique_ptr<Comotd>> Comotd::Start(const ServerOptions& options, Gate
   spdlog::info("database: {}", options.db_path);
 
   std::unique_ptr<Comotd> server(new Comotd(std::move(*auth), std::move(*store)));
-  COMOT_RETURN_IF_ERROR(server->StartCore(std::move(*artefacts), gateways));
+  COMOT_RETURN_IF_ERROR(server->StartCore(std::move(*artefacts), gateways, options.streams));
   COMOT_RETURN_IF_ERROR(server->StartFrontEnds(options));
   server->ready_ = true;
   return server;
 }
 
-Status Comotd::StartCore(ServerArtefacts artefacts, GatewayHubOptions gateways) {
+Status Comotd::StartCore(ServerArtefacts artefacts, GatewayHubOptions gateways, const StreamLimitOptions& streams) {
   ServiceCoreOptions core_options;
   core_options.gateways = gateways;
   core_options.observer = &observer_;
@@ -55,6 +57,10 @@ Status Comotd::StartCore(ServerArtefacts artefacts, GatewayHubOptions gateways) 
   core_ = std::move(*core);
   COMOT_RETURN_IF_ERROR(observer_.Seed(*core_));
   metrics_.SetBeforeScrape([this] {
+    if (streams_) {
+      metrics_.SetStreamsOpen("token", static_cast<uint64_t>(streams_->limits.open(false)));
+      metrics_.SetStreamsOpen("anonymous", static_cast<uint64_t>(streams_->limits.open(true)));
+    }
     Result<std::vector<PlatformInfo>> platforms = core_->platforms().ListPlatforms();
     if (!platforms.ok()) return;  // the store's trouble shows in the calls that need it
     for (const PlatformInfo& platform : *platforms) {
@@ -67,11 +73,13 @@ Status Comotd::StartCore(ServerArtefacts artefacts, GatewayHubOptions gateways) 
   tuning_api_ = std::make_unique<TuningApi>(*core_);
   job_api_ = std::make_unique<JobApi>(*core_);
   gateway_api_ = std::make_unique<GatewayApi>(*core_);
+  // Stores block on the disk, and SQLite takes one writer at a time: a few threads keep it busy.
+  streams_ = std::make_unique<StreamRuntime>(streams, kStreamWorkThreads);
   library_service_ = std::make_unique<LibraryService>(*library_api_, auth_);
-  telemetry_service_ = std::make_unique<TelemetryService>(*telemetry_api_, auth_);
-  tuning_service_ = std::make_unique<TuningService>(*tuning_api_, *core_, observer_, auth_);
-  job_service_ = std::make_unique<JobService>(*job_api_, *core_, auth_);
-  gateway_service_ = std::make_unique<GatewayService>(*core_, *gateway_api_, *telemetry_api_, auth_);
+  telemetry_service_ = std::make_unique<TelemetryService>(*telemetry_api_, auth_, *streams_);
+  tuning_service_ = std::make_unique<TuningService>(*tuning_api_, *core_, observer_, auth_, *streams_);
+  job_service_ = std::make_unique<JobService>(*job_api_, *core_, auth_, *streams_);
+  gateway_service_ = std::make_unique<GatewayService>(*core_, *gateway_api_, *telemetry_api_, auth_, *streams_);
   return Status::Ok();
 }
 
@@ -98,6 +106,8 @@ Status Comotd::StartFrontEnds(const ServerOptions& options) {
   if (!router.ok()) return router.status();
   HttpServerOptions http_options;
   http_options.listen = options.http_listen;
+  http_options.connections = options.http_connections;
+  http_options.request_timeout = options.http_request_timeout;
   http_options.tls_cert_file = options.tls_cert_file;
   http_options.tls_key_file = options.tls_key_file;
   Result<std::unique_ptr<HttpServer>> http = HttpServer::Start(http_options, std::move(*router));
@@ -113,6 +123,8 @@ void Comotd::Shutdown(std::chrono::milliseconds grace) {
   if (http_) http_->Stop();
   if (core_) core_->Shutdown();
   if (grpc_) grpc_->Shutdown(grace);
+  // Every call has ended; what the streams posted last (a final store) runs before the core goes.
+  streams_.reset();
 }
 
 }  // namespace comot::server

@@ -8,9 +8,10 @@
 //
 // Shutdown, in the order that loses nothing: not ready (health NOT_SERVING, /readyz 503) → HTTP
 // stops after answering what is in flight → the core cancels running jobs (each keeps the iterations
-// it stored) and disconnects gateways, which ends their Connect and WatchJob streams → gRPC lets the
-// calls still in flight (uploads, live tuning) finish within the grace period and cancels the rest →
-// the core and then the store close (on destruction), after the last transaction.
+// it stored; they end INTERRUPTED) and disconnects gateways, which ends their Connect and WatchJob
+// streams → gRPC lets the calls still in flight (uploads, live tuning) finish within the grace period
+// and cancels the rest → the streams' last work runs → the core and then the store close (on
+// destruction), after the last transaction.
 #pragma once
 
 #include <atomic>
@@ -31,6 +32,7 @@
 #include "server/metrics.h"
 #include "server/metrics_observer.h"
 #include "server/server_options.h"
+#include "server/stream_reactor.h"
 #include "server/telemetry_api.h"
 #include "server/telemetry_service.h"
 #include "server/tuning_api.h"
@@ -59,7 +61,7 @@ class Comotd {
 
  private:
   Comotd(Authenticator auth, std::unique_ptr<Store> store);
-  Status StartCore(ServerArtefacts artefacts, GatewayHubOptions gateways);
+  Status StartCore(ServerArtefacts artefacts, GatewayHubOptions gateways, const StreamLimitOptions& streams);
   Status StartFrontEnds(const ServerOptions& options);
 
   ServerMetrics metrics_;
@@ -75,6 +77,7 @@ class Comotd {
   std::unique_ptr<TuningApi> tuning_api_;
   std::unique_ptr<JobApi> job_api_;
   std::unique_ptr<GatewayApi> gateway_api_;
+  std::unique_ptr<StreamRuntime> streams_;  // the long-lived calls' limits, ticker and work pool
   std::unique_ptr<LibraryService> library_service_;
   std::unique_ptr<TelemetryService> telemetry_service_;
   std::unique_ptr<TuningService> tuning_service_;

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <filesystem>
+#include <functional>
 #include <fstream>
 #include <memory>
 #include <optional>
@@ -90,8 +91,12 @@ class ComotdTest : public ::testing::Test {
     options.http_listen = "127.0.0.1:0";
     options.db_path = (dir_.path() / "var" / "comot.db").string();
     options.token_file = token_file_.string();
+    if (adjust_options_) adjust_options_(&options);
     return options;
   }
+
+  // Set in a fixture's constructor to start the server with other options.
+  std::function<void(ServerOptions*)> adjust_options_;
 
   void StartServer(GatewayHubOptions gateways = {}) {
     Result<std::unique_ptr<Comotd>> server = Comotd::Start(Options(), gateways);

@@ -11,9 +11,21 @@ constexpr std::uint32_t kWindowTicks = 10;
 
 }  // namespace
 
-GatewayRegistration RegistrationFromProto(const v1::Register& registration) {
-  return {registration.gateway_id(), registration.platform(), SaturatedInt(registration.robots()),
-          registration.arena_width(), registration.arena_height()};
+Result<GatewayRegistration> RegistrationFromProto(const v1::Register& registration) {
+  const std::string& software = registration.software();
+  if (software.size() > kMaxSoftwareBytes) {
+    return Status::InvalidArgument("register.software has " + std::to_string(software.size()) +
+                                   " bytes, more than the " + std::to_string(kMaxSoftwareBytes) + " allowed");
+  }
+  for (size_t i = 0; i < software.size(); ++i) {
+    const auto byte = static_cast<unsigned char>(software[i]);
+    if (byte < 0x20 || byte == 0x7f) {
+      return Status::InvalidArgument("register.software must be one line of printable text, but byte " +
+                                     std::to_string(i) + " is the control character " + std::to_string(byte));
+    }
+  }
+  return GatewayRegistration{registration.gateway_id(), registration.platform(), SaturatedInt(registration.robots()),
+                             registration.arena_width(), registration.arena_height()};
 }
 
 GatewayRunResult RunResultFromProto(const v1::RunResult& result) {

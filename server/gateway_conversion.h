@@ -6,7 +6,10 @@
 
 namespace comot::server {
 
-GatewayRegistration RegistrationFromProto(const v1::Register& registration);
+// register.software is written to the log, so it must be one line of printable text (no control
+// character: a newline would forge log lines) of at most kMaxSoftwareBytes; INVALID_ARGUMENT else.
+inline constexpr size_t kMaxSoftwareBytes = 200;
+Result<GatewayRegistration> RegistrationFromProto(const v1::Register& registration);
 
 // The hub's runs start from a fresh placement, in ten-tick windows, of a stored behaviour the gateway
 // tags its windows with.

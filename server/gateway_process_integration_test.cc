@@ -239,7 +239,7 @@ TEST_F(GatewayProcessTest, AGatewayStopsWithinSecondsWhenTheServerDoesNotAnswer)
 }
 
 // kill -9 of comotd mid-run and a restart on the same database and address: the gateway reconnects
-// by itself, the interrupted job is marked failed with the reason, and nothing is lost or doubled.
+// by itself, the interrupted job is marked INTERRUPTED with the reason, and nothing is lost or doubled.
 TEST_F(GatewayProcessTest, AServerKilledMidRunLosesNoWindowOfTheGateway) {
   auto gateway = StartGateway();
   const v1::Job started = Grow(60.0, 3);
@@ -250,7 +250,7 @@ TEST_F(GatewayProcessTest, AServerKilledMidRunLosesNoWindowOfTheGateway) {
   ASSERT_TRUE(gateway->WaitForOutput(std::regex(R"(registered spherobolt[^\n]*\n[\s\S]*registered spherobolt)"), 10s))
       << gateway->err();
   const v1::Job ended = WaitForJob(started.id(), 10s);
-  EXPECT_EQ(ended.state(), v1::Job::FAILED);
+  EXPECT_EQ(ended.state(), v1::Job::INTERRUPTED);
   EXPECT_EQ(ended.message(), kInterruptedJobMessage);
   // A new job on the restarted server runs on the reconnected gateway.
   EXPECT_EQ(WaitForJob(Grow(15.0, 1).id(), 60s).state(), v1::Job::SUCCEEDED);

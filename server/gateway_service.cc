@@ -1,11 +1,7 @@
 #include "server/gateway_service.h"
 
-#include <atomic>
-#include <condition_variable>
 #include <deque>
-#include <mutex>
 #include <optional>
-#include <thread>
 #include <variant>
 
 #include <spdlog/spdlog.h>
@@ -16,162 +12,200 @@
 namespace comot::server {
 namespace {
 
-using GatewayStream = grpc::ServerReaderWriter<v1::ServerMessage, v1::GatewayMessage>;
-
-// How often the command sender looks whether the connection has ended while no command comes.
-constexpr std::chrono::milliseconds kCommandPoll(200);
-// Windows stored in one transaction at most, and messages read ahead of the store at most.
+// Windows stored in one transaction at most; messages read ahead of the store, and answers not yet
+// taken by the gateway, at most: beyond them the stream stops reading, and a gateway faster than the
+// store waits in gRPC's flow control, not in the server's memory.
 constexpr size_t kMaxBatch = 256;
 constexpr size_t kMaxReceived = 1024;
+constexpr size_t kMaxUnsent = 1024;
 
-// One registered gateway's connection: the two directions of its stream, adapted to its session
-// (which keeps the run's rules, server/core/gateway_hub.h).
-class GatewayLink {
+// One registered gateway's connection (see the header): its session keeps the run's rules
+// (server/core/gateway_hub.h); this reactor moves messages between it and the stream.
+class ConnectReactor final : public StreamReactor<grpc::ServerBidiReactor<grpc::ByteBuffer, grpc::ByteBuffer>> {
  public:
-  GatewayLink(grpc::ServerContext& context, GatewayStream& stream, GatewaySession& session, TelemetryApi& telemetry)
-      : context_(context), stream_(stream), session_(session), telemetry_(telemetry) {}
-
-  bool Send(const v1::ServerMessage& message) {
-    std::lock_guard lock(write_mutex_);
-    return stream_.Write(message);
+  ConnectReactor(StreamRuntime& streams, const Authenticator& auth, grpc::CallbackServerContext* context,
+                 ServiceCore& core, TelemetryApi& telemetry)
+      : StreamReactor(streams, auth, api::kConnect, context, /*time_limited=*/false), core_(core),
+        telemetry_(telemetry) {
+    if (refused()) return;
+    {
+      std::lock_guard lock(mutex_);
+      ExpectClientLocked(true);  // until its register
+      StartRead(&bytes_);
+    }
+    BeginTicking();
   }
 
-  // The sending thread: run jobs and cancellations until the connection ends. When the server ends
-  // the session (shutdown, or a newer connection of the same gateway) the reader is still blocked in
-  // Read, so the call is cancelled to release it.
-  void SendCommands() {
-    while (!session_.closed() && !reading_done_) {
-      std::optional<GatewayCommand> command = session_.NextCommand(kCommandPoll);
-      if (!command) continue;
+  void OnReadDone(bool ok) override {
+    std::lock_guard lock(mutex_);
+    reading_ = false;
+    if (ending_locked()) return;
+    if (!ok) {
+      if (!session_) return EndLocked(grpc::Status(grpc::StatusCode::CANCELLED, "the gateway sent no register"));
+      reading_done_ = true;
+      return StoreOrEndLocked();
+    }
+    ++received_count_;
+    v1::GatewayMessage message;
+    if (!ParseRaw(bytes_, &message)) {
+      outcome_ = NotAValidMessage(api::kConnect, received_count_, message);
+      if (!session_) return EndLocked(outcome_);
+      reading_done_ = true;
+      return StoreOrEndLocked();
+    }
+    if (!session_) return RegisterLocked(std::move(message));
+    if (!message.has_window() && !message.has_run_result()) {
+      outcome_ = grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, message.has_register_()
+                                                                         ? "register may be sent only once, first"
+                                                                         : "empty GatewayMessage");
+      reading_done_ = true;
+      return StoreOrEndLocked();
+    }
+    received_.push_back(std::move(message));
+    StoreOrEndLocked();
+    ReadLocked();
+  }
+
+ private:
+  void RegisterLocked(v1::GatewayMessage first) {
+    ExpectClientLocked(false);
+    if (!first.has_register_()) {
+      return EndLocked(
+          grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "the first message of Connect must be register"));
+    }
+    Result<GatewayRegistration> registration = RegistrationFromProto(first.register_());
+    if (!registration.ok()) return EndLocked(ToGrpcStatus(registration.status()));
+    PostWorkLocked([this, registration = std::move(*registration), software = first.register_().software()] {
+      Result<std::shared_ptr<GatewaySession>> session = core_.gateways().Register(registration);
+      Result<std::optional<std::int64_t>> last =
+          session.ok() ? core_.telemetry().LastSequence(registration.gateway_id)
+                       : Result<std::optional<std::int64_t>>(session.status());
+      std::lock_guard lock(mutex_);
+      if (!last.ok()) return EndLocked(ToGrpcStatus(last.status()));
+      session_ = std::move(*session);
+      v1::ServerMessage registered;
+      registered.mutable_registered()->set_last_acknowledged_sequence(static_cast<std::uint64_t>(last->value_or(0)));
+      SendLocked(registered);
+      spdlog::info("gateway {} connected: platform {}, {} robots ({})", registration.gateway_id, registration.platform,
+                   registration.robots, software);
+      ReadLocked();
+    });
+  }
+
+  // Reads on while the store and the gateway keep up.
+  void ReadLocked() {
+    if (reading_ || reading_done_ || ending_locked()) return;
+    if (received_.size() >= kMaxReceived || unsent_locked() >= kMaxUnsent) return;  // StoreOrEndLocked resumes
+    reading_ = true;
+    StartRead(&bytes_);
+  }
+
+  // Hands what was read to the store, one batch at a time and in arrival order; once the reading
+  // side has ended and everything read is stored, the session closes and the call ends.
+  void StoreOrEndLocked() {
+    if (storing_) return;
+    if (received_.empty()) {
+      if (reading_done_) {
+        if (outcome_.ok() && context_->IsCancelled()) {
+          outcome_ = grpc::Status(grpc::StatusCode::CANCELLED, "connection ended");
+        }
+        EndLocked(outcome_);
+      }
+      return;
+    }
+    storing_ = true;
+    std::vector<v1::GatewayMessage> batch;
+    while (!received_.empty() && batch.size() < kMaxBatch) {
+      const bool result = received_.front().has_run_result();
+      if (result && !batch.empty()) break;
+      batch.push_back(std::move(received_.front()));
+      received_.pop_front();
+      if (result) break;
+    }
+    PostWorkLocked([this, batch = std::move(batch)]() mutable {
+      std::vector<v1::ServerMessage> answers = Store(batch);
+      std::lock_guard lock(mutex_);
+      storing_ = false;
+      for (const v1::ServerMessage& answer : answers) SendLocked(answer);
+      StoreOrEndLocked();
+      ReadLocked();
+    });
+  }
+
+  // Windows that arrived together are stored in one transaction (a group commit — one fsync for the
+  // lot, so a gateway streaming at full speed is not held to the disk's fsync rate) and acknowledged;
+  // a RunResult is handled after the windows before it.
+  std::vector<v1::ServerMessage> Store(std::vector<v1::GatewayMessage>& batch) {
+    std::vector<v1::ServerMessage> answers;
+    if (batch.front().has_run_result()) {
+      // A run nobody waits for any more (it timed out, its job was cancelled) is normal; the gateway
+      // needs no answer to a RunResult.
+      if (Status reported = session_->ReportRun(RunResultFromProto(batch.front().run_result())); !reported.ok()) {
+        spdlog::debug("gateway {}: run result not used: {}", session_->registration().gateway_id, reported.message());
+      }
+      return answers;
+    }
+    std::vector<v1::TelemetryWindow> windows;
+    windows.reserve(batch.size());
+    for (v1::GatewayMessage& message : batch) windows.push_back(std::move(*message.mutable_window()));
+    for (v1::WindowAck& ack : telemetry_.Acknowledge(windows, *session_)) {
+      *answers.emplace_back().mutable_ack() = std::move(ack);
+    }
+    return answers;
+  }
+
+  // The run jobs and cancellations the hub has for this gateway, sent as they come; when the server
+  // ends the session (shutdown, or a newer connection of the same gateway) the call ends too.
+  void TickLocked(std::chrono::steady_clock::time_point) override {
+    if (!session_ || reading_done_) return;
+    if (session_->closed()) {
+      reading_done_ = true;
+      outcome_ = grpc::Status(grpc::StatusCode::CANCELLED,
+                                 "the server ended this gateway's session (it is stopping, or a newer connection "
+                                 "of the same gateway took over)");
+      return EndNowLocked(outcome_);
+    }
+    while (std::optional<GatewayCommand> command = session_->NextCommand(std::chrono::milliseconds(0))) {
       v1::ServerMessage message;
       if (const RunJob* job = std::get_if<RunJob>(&*command)) {
         ToProto(*job, message.mutable_run_job());
       } else {
         const RunCancellation& cancellation = std::get<RunCancellation>(*command);
-        spdlog::info("gateway {}: stopping run {}: {}", session_.registration().gateway_id, cancellation.run_id,
+        spdlog::info("gateway {}: stopping run {}: {}", session_->registration().gateway_id, cancellation.run_id,
                      cancellation.reason);
         ToProto(cancellation, message.mutable_cancel_run());
       }
-      if (!Send(message)) break;
-    }
-    if (!reading_done_) context_.TryCancel();
-  }
-
-  // The reading thread: everything the gateway sends after its registration, handed to the storing
-  // thread in arrival order.
-  grpc::Status ReadUntilClosed() {
-    grpc::Status status = grpc::Status::OK;
-    std::thread storer([this] { StoreReceived(); });
-    for (v1::GatewayMessage message; stream_.Read(&message);) {
-      if (!message.has_window() && !message.has_run_result()) {
-        status = grpc::Status(grpc::StatusCode::INVALID_ARGUMENT,
-                              message.has_register_() ? "register may be sent only once, first"
-                                                      : "empty GatewayMessage");
-        break;
-      }
-      std::unique_lock lock(received_mutex_);
-      // Bounded: a gateway faster than the store waits in gRPC's flow control, not in our memory.
-      received_changed_.wait(lock, [this] { return received_.size() < kMaxReceived; });
-      received_.push_back(std::move(message));
-      received_changed_.notify_all();
-    }
-    {
-      std::lock_guard lock(received_mutex_);
-      reading_done_ = true;
-      received_changed_.notify_all();
-    }
-    storer.join();
-    session_.Close();
-    if (status.ok() && context_.IsCancelled()) return grpc::Status(grpc::StatusCode::CANCELLED, "connection ended");
-    return status;
-  }
-
- private:
-  // The storing thread: windows that arrived together are stored in one transaction (a group
-  // commit — one fsync for the lot, so a gateway streaming at full speed is not held to the disk's
-  // fsync rate) and acknowledged; a RunResult is handled after the windows before it.
-  void StoreReceived() {
-    while (true) {
-      std::vector<v1::GatewayMessage> taken;
-      {
-        std::unique_lock lock(received_mutex_);
-        received_changed_.wait(lock, [this] { return reading_done_ || !received_.empty(); });
-        if (received_.empty()) return;
-        while (!received_.empty() && taken.size() < kMaxBatch) {
-          const bool result = received_.front().has_run_result();
-          if (result && !taken.empty()) break;
-          taken.push_back(std::move(received_.front()));
-          received_.pop_front();
-          if (result) break;
-        }
-        received_changed_.notify_all();
-      }
-      if (taken.front().has_run_result()) {
-        OnRunResult(taken.front().run_result());
-      } else {
-        OnWindows(taken);
-      }
+      SendLocked(message);
     }
   }
 
-  void OnWindows(std::vector<v1::GatewayMessage>& messages) {
-    std::vector<v1::TelemetryWindow> windows;
-    windows.reserve(messages.size());
-    for (v1::GatewayMessage& message : messages) windows.push_back(std::move(*message.mutable_window()));
-    for (v1::WindowAck& ack : telemetry_.Acknowledge(windows, session_)) {
-      v1::ServerMessage answer;
-      *answer.mutable_ack() = std::move(ack);
-      Send(answer);
-    }
+  // The pending read fails and the reading side's end closes the session.
+  void CancelledLocked() override {}
+
+  // The session is closed however the call ends, so runs waiting on this gateway fail at once.
+  void EndingLocked() override {
+    if (!session_) return;
+    session_->Close();
+    spdlog::info("gateway {} disconnected", session_->registration().gateway_id);
   }
 
-  void OnRunResult(const v1::RunResult& result) {
-    // A run nobody waits for any more (it timed out, its job was cancelled) is normal; the gateway
-    // needs no answer to a RunResult.
-    if (Status reported = session_.ReportRun(RunResultFromProto(result)); !reported.ok()) {
-      spdlog::debug("gateway {}: run result not used: {}", session_.registration().gateway_id, reported.message());
-    }
-  }
-
-  grpc::ServerContext& context_;
-  GatewayStream& stream_;
-  GatewaySession& session_;
+  ServiceCore& core_;
   TelemetryApi& telemetry_;
-  std::mutex write_mutex_;  // acknowledgements and run jobs come from different threads
-  std::atomic<bool> reading_done_{false};
-
-  std::mutex received_mutex_;
-  std::condition_variable received_changed_;
-  std::deque<v1::GatewayMessage> received_;  // read, not yet stored
-
+  grpc::ByteBuffer bytes_;
+  bool reading_ = true;
+  bool reading_done_ = false;
+  int received_count_ = 0;
+  std::shared_ptr<GatewaySession> session_;  // once registered
+  std::deque<v1::GatewayMessage> received_;  // read, not yet handed to the store
+  bool storing_ = false;
+  grpc::Status outcome_;  // what the call ends with once the store has caught up
 };
 
 }  // namespace
 
-grpc::Status GatewayService::Connect(grpc::ServerContext* context, GatewayStream* stream) {
-  if (grpc::Status allowed = auth_.Check(api::kConnect.access, *context); !allowed.ok()) return allowed;
-  v1::GatewayMessage first;
-  if (!stream->Read(&first)) return grpc::Status(grpc::StatusCode::CANCELLED, "the gateway sent no register");
-  if (!first.has_register_()) {
-    return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "the first message of Connect must be register");
-  }
-  Result<std::shared_ptr<GatewaySession>> session = core_.gateways().Register(RegistrationFromProto(first.register_()));
-  if (!session.ok()) return ToGrpcStatus(session.status());
-  const GatewayRegistration& registration = (*session)->registration();
-  Result<std::optional<std::int64_t>> last = core_.telemetry().LastSequence(registration.gateway_id);
-  if (!last.ok()) return ToGrpcStatus(last.status());
-
-  GatewayLink link(*context, *stream, **session, telemetry_);
-  v1::ServerMessage registered;
-  registered.mutable_registered()->set_last_acknowledged_sequence(static_cast<std::uint64_t>(last->value_or(0)));
-  if (!link.Send(registered)) return grpc::Status(grpc::StatusCode::CANCELLED, "the gateway went away");
-  spdlog::info("gateway {} connected: platform {}, {} robots ({})", registration.gateway_id, registration.platform,
-               registration.robots, first.register_().software());
-  std::thread sender([&link] { link.SendCommands(); });
-  const grpc::Status status = link.ReadUntilClosed();
-  sender.join();
-  spdlog::info("gateway {} disconnected", registration.gateway_id);
-  return status;
+grpc::ServerBidiReactor<grpc::ByteBuffer, grpc::ByteBuffer>* GatewayService::Connect(
+    grpc::CallbackServerContext* context) {
+  return new ConnectReactor(streams_, auth_, context, core_, telemetry_);
 }
 
 grpc::Status GatewayService::ListGateways(grpc::ServerContext* context, const v1::ListGatewaysRequest* request,

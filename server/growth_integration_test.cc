@@ -329,7 +329,7 @@ TEST_F(GrowthTest, AGrowthJobRunsUntilTheLibraryIsBalanced) {
   EXPECT_GT(active.metrics().robot_rows(), 0u);
 }
 
-TEST_F(GrowthTest, ShutdownCancelsTheJobAndEndsEveryStream) {
+TEST_F(GrowthTest, ShutdownInterruptsTheJobAndEndsEveryStream) {
   auto gateway = SpheroGateway(*server_, "sphero-slow", 12.5);
   ASSERT_TRUE(gateway->WaitUntilRegistered());
   const v1::Job started = Grow(60.0);
@@ -347,16 +347,16 @@ TEST_F(GrowthTest, ShutdownCancelsTheJobAndEndsEveryStream) {
   EXPECT_LT(std::chrono::steady_clock::now() - before, 3s);  // nothing waited for the grace period
   while (updates->Read(&job)) {
   }
-  EXPECT_EQ(job.state(), v1::Job::CANCELLED);
+  EXPECT_EQ(job.state(), v1::Job::INTERRUPTED);
   updates->Finish();
   // The server ended the connection, so the gateway stopped the run it was doing.
   EXPECT_TRUE(gateway->WaitFor([](const gateway::GatewaySummary& s) { return s.runs_cancelled == 1; }));
   EXPECT_EQ(gateway->Progress().runs_completed, 0);
 
-  // After a restart the job is still there, cancelled.
+  // After a restart the job is still there, interrupted.
   server_.reset();
   StartServer();
-  EXPECT_EQ(GetJob(started.id()).state(), v1::Job::CANCELLED);
+  EXPECT_EQ(GetJob(started.id()).state(), v1::Job::INTERRUPTED);
 }
 
 }  // namespace

@@ -8,7 +8,9 @@
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/health_check_service_interface.h>
 
+#include "server/civetweb_tls.h"
 #include "server/grpc_metrics_interceptor.h"
+#include "server/grpc_payload_interceptor.h"
 
 namespace comot::server {
 namespace {
@@ -26,6 +28,7 @@ Result<std::shared_ptr<grpc::ServerCredentials>> Credentials(const GrpcServerOpt
   if (options.tls_cert_file.empty() || options.tls_key_file.empty()) {
     return Status::InvalidArgument("gRPC TLS needs both a certificate and a key file");
   }
+  COMOT_RETURN_IF_ERROR(CheckTlsFiles(options.tls_cert_file, options.tls_key_file));
   Result<std::string> cert = ReadPem(options.tls_cert_file, "certificate");
   if (!cert.ok()) return cert.status();
   Result<std::string> key = ReadPem(options.tls_key_file, "key");
@@ -67,6 +70,7 @@ Result<std::unique_ptr<GrpcServer>> GrpcServer::Start(const GrpcServerOptions& o
   builder.AddChannelArgument(GRPC_ARG_KEEPALIVE_TIMEOUT_MS, 20'000);
   for (grpc::Service* service : services) builder.RegisterService(service);
   std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> interceptors;
+  interceptors.push_back(std::make_unique<PayloadInterceptorFactory>());
   interceptors.push_back(std::make_unique<MetricsInterceptorFactory>(metrics));
   builder.experimental().SetInterceptorCreators(std::move(interceptors));
 

@@ -282,6 +282,18 @@ TEST_F(GrpcServerTest, StartFailsClearly) {
   second = GrpcServer::Start(options, {}, &metrics_);
   ASSERT_FALSE(second.ok());
   EXPECT_NE(second.status().message().find("/nonexistent/server.key"), std::string::npos);
+
+  // A key file that is not a key, or a certificate as its own key: the reason, not "address in use"
+  // (gRPC's BuildAndStart fails alike for both).
+  for (const std::string& not_the_key : {kCert, std::string(COMOT_SERVER_TESTDATA) + "/README.md"}) {
+    options.tls_key_file = not_the_key;
+    second = GrpcServer::Start(options, {}, &metrics_);
+    ASSERT_FALSE(second.ok());
+    EXPECT_EQ(second.status().code(), Status::Code::kInvalidArgument);
+    EXPECT_NE(second.status().message().find("TLS key " + not_the_key), std::string::npos)
+        << second.status().message();
+    EXPECT_EQ(second.status().message().find("address in use"), std::string::npos) << second.status().message();
+  }
 }
 
 TEST_F(GrpcServerTest, HttpTwinAnswersWithTheSameJson) {

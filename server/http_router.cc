@@ -7,6 +7,7 @@
 #include <exception>
 #include <memory>
 #include <optional>
+#include <variant>
 
 #include <google/protobuf/util/message_differencer.h>
 #include <nlohmann/json.hpp>
@@ -103,7 +104,9 @@ HttpResponse ErrorResponse(const grpc::Status& status, int http_status) {
 
 grpc::Status DecodeRpcRequest(const RouteRequest& route_request, google::protobuf::Message* request) {
   if (!IsBlank(route_request.http.body)) {
-    if (grpc::Status parsed = contract::FromJson(route_request.http.body, request); !parsed.ok()) return parsed;
+    const std::string& body = route_request.http.body;
+    if (grpc::Status flat = CheckNoNestedLists(request->GetDescriptor(), body); !flat.ok()) return flat;
+    if (grpc::Status parsed = contract::FromJson(body, request); !parsed.ok()) return parsed;
   }
   for (const auto& [name, value] : route_request.query_params) {
     if (grpc::Status set = SetFieldFromText(request, name, value); !set.ok()) return set;
@@ -214,18 +217,36 @@ HttpResponse HttpRouter::Handle(const HttpRequest& request) const {
   const std::string* name = nullptr;
   HttpResponse response;
   try {
-    response = Dispatch(request, &name);
+    std::variant<HttpResponse, Resolved> resolved = Resolve(request, &name);
+    response = std::holds_alternative<HttpResponse>(resolved)
+                   ? std::move(std::get<HttpResponse>(resolved))
+                   : Dispatch(request, std::move(std::get<Resolved>(resolved)));
   } catch (const std::exception& e) {
     spdlog::error("HTTP {} {}: handler failed: {}", request.method, request.path, e.what());
     response = ErrorResponse(grpc::Status(grpc::StatusCode::INTERNAL, "internal error"));
   }
-  const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
-  metrics_->RecordRequest(Transport::kHttp, name != nullptr ? std::string_view(*name) : kUnmatchedRouteName,
-                          response.code, elapsed.count());
+  Record(name, response, start);
   return response;
 }
 
-HttpResponse HttpRouter::Dispatch(const HttpRequest& request, const std::string** name) const {
+std::optional<HttpResponse> HttpRouter::RefuseBeforeBody(const HttpRequest& head) const {
+  const auto start = std::chrono::steady_clock::now();
+  const std::string* name = nullptr;
+  std::variant<HttpResponse, Resolved> resolved = Resolve(head, &name);
+  if (!std::holds_alternative<HttpResponse>(resolved)) return std::nullopt;
+  Record(name, std::get<HttpResponse>(resolved), start);
+  return std::move(std::get<HttpResponse>(resolved));
+}
+
+void HttpRouter::Record(const std::string* name, const HttpResponse& response,
+                        std::chrono::steady_clock::time_point start) const {
+  const std::chrono::duration<double> elapsed = std::chrono::steady_clock::now() - start;
+  metrics_->RecordRequest(Transport::kHttp, name != nullptr ? std::string_view(*name) : kUnmatchedRouteName,
+                          response.code, elapsed.count());
+}
+
+std::variant<HttpResponse, HttpRouter::Resolved> HttpRouter::Resolve(const HttpRequest& request,
+                                                                     const std::string** name) const {
   if (request.path.empty() || request.path.front() != '/') {
     return ErrorResponse(grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, "the path must start with '/'"));
   }
@@ -240,20 +261,11 @@ HttpResponse HttpRouter::Dispatch(const HttpRequest& request, const std::string*
       continue;
     }
     *name = &route.name;
-    if (grpc::Status auth = auth_->Check(route.access, request.authorization); !auth.ok()) {
+    if (grpc::Status auth = auth_->Check(route.access, request.authorization, Caller{route.name, request.peer});
+        !auth.ok()) {
       return ErrorResponse(auth);
     }
-    if (request.body_limit_exceeded != 0) {
-      return ErrorResponse(grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
-                                        "the request body exceeds the server's limit of " +
-                                            std::to_string(request.body_limit_exceeded) + " bytes"),
-                           413);
-    }
-    RouteRequest route_request{request, std::move(params), {}};
-    if (grpc::Status query = ParseQuery(request.query, &route_request.query_params); !query.ok()) {
-      return ErrorResponse(query);
-    }
-    return route.handler(route_request);
+    return Resolved{&route, std::move(params)};
   }
   if (!allowed.empty()) {
     std::string allow;
@@ -266,6 +278,20 @@ HttpResponse HttpRouter::Dispatch(const HttpRequest& request, const std::string*
     return response;
   }
   return ErrorResponse(grpc::Status(grpc::StatusCode::NOT_FOUND, "no route for " + request.method + " " + request.path));
+}
+
+HttpResponse HttpRouter::Dispatch(const HttpRequest& request, Resolved resolved) const {
+  if (request.body_limit_exceeded != 0) {
+    return ErrorResponse(grpc::Status(grpc::StatusCode::RESOURCE_EXHAUSTED,
+                                      "the request body exceeds the server's limit of " +
+                                          std::to_string(request.body_limit_exceeded) + " bytes"),
+                         413);
+  }
+  RouteRequest route_request{request, std::move(resolved.params), {}};
+  if (grpc::Status query = ParseQuery(request.query, &route_request.query_params); !query.ok()) {
+    return ErrorResponse(query);
+  }
+  return resolved.route->handler(route_request);
 }
 
 }  // namespace comot::server

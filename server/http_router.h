@@ -14,10 +14,13 @@
 // the HTTP status of the code. So the two front ends cannot disagree about a request or an answer.
 #pragma once
 
+#include <chrono>
 #include <functional>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
+#include <variant>
 #include <vector>
 
 #include <google/protobuf/descriptor.h>
@@ -35,6 +38,7 @@ struct HttpRequest {
   std::string path;           // URL-decoded, without the query string
   std::string query;          // still percent-encoded, without the '?'
   std::string authorization;  // the Authorization header; "" when absent
+  std::string peer;           // the client's address, "127.0.0.1:53120", for the log; "" when unknown
   std::string body;
   // When non-zero, the body was longer than this limit (in bytes) and was not read; the router
   // answers 413.
@@ -76,7 +80,8 @@ struct Route {
 HttpResponse ErrorResponse(const grpc::Status& status, int http_status = 0);
 
 // Fills `request` from the JSON body, then the query parameters, then the path parameters; a path
-// parameter that contradicts a value in the body is INVALID_ARGUMENT.
+// parameter that contradicts a value in the body, or a list nested in a repeated field's list
+// (CheckNoNestedLists), is INVALID_ARGUMENT.
 grpc::Status DecodeRpcRequest(const RouteRequest& route_request, google::protobuf::Message* request);
 
 // 200 with `response` as JSON when `status` is OK, else ErrorResponse(status).
@@ -107,6 +112,12 @@ class HttpRouter {
   // Thread-safe.
   HttpResponse Handle(const HttpRequest& request) const;
 
+  // Before the body is read: the answer to a request that cannot succeed whatever its body — a bad
+  // path, no route (404), a wrong method (405), a missing or wrong token (401) — recorded in the
+  // metrics like any answer; none when the body should be read and Handle called. So a caller
+  // without the token cannot hold a connection by sending a body slowly (issue 16).
+  std::optional<HttpResponse> RefuseBeforeBody(const HttpRequest& head) const;
+
  private:
   struct Segment {
     std::string literal;  // the whole segment, or the suffix after a parameter
@@ -120,9 +131,18 @@ class HttpRouter {
   HttpRouter(std::vector<CompiledRoute> routes, const Authenticator* auth, ServerMetrics* metrics)
       : routes_(std::move(routes)), auth_(auth), metrics_(metrics) {}
 
+  // The route a request goes to, with its path parameters, once its method and token are right.
+  struct Resolved {
+    const Route* route;
+    std::vector<std::pair<std::string, std::string>> params;
+  };
+
   static bool Match(const std::vector<Segment>& pattern, const std::vector<std::string_view>& segments,
                     std::vector<std::pair<std::string, std::string>>* params);
-  HttpResponse Dispatch(const HttpRequest& request, const std::string** name) const;
+  // The route, or the answer refusing the request; `name` is set once a route matched.
+  std::variant<HttpResponse, Resolved> Resolve(const HttpRequest& request, const std::string** name) const;
+  HttpResponse Dispatch(const HttpRequest& request, Resolved resolved) const;
+  void Record(const std::string* name, const HttpResponse& response, std::chrono::steady_clock::time_point start) const;
 
   std::vector<CompiledRoute> routes_;
   const Authenticator* auth_;

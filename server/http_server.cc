@@ -18,13 +18,19 @@
 namespace comot::server {
 namespace {
 
-// Reads the whole body unless it exceeds `limit` bytes; false then (the rest stays unread).
-bool ReadBody(mg_connection* connection, size_t limit, std::string* body) {
+enum class BodyRead { kComplete, kTooLarge, kTooSlow };
+
+// Reads the whole body unless it exceeds `limit` bytes or is not in by `deadline` (the rest stays
+// unread). civetweb's own timeout bounds each read, not the whole body, so a client trickling a
+// byte at a time would otherwise hold the connection for as long as it likes.
+BodyRead ReadBody(mg_connection* connection, size_t limit, std::chrono::steady_clock::time_point deadline,
+                  std::string* body) {
   char buffer[64 * 1024];
   while (true) {
+    if (std::chrono::steady_clock::now() > deadline) return BodyRead::kTooSlow;
     const int n = mg_read(connection, buffer, sizeof(buffer));
-    if (n <= 0) return true;
-    if (body->size() + static_cast<size_t>(n) > limit) return false;
+    if (n <= 0) return std::chrono::steady_clock::now() > deadline ? BodyRead::kTooSlow : BodyRead::kComplete;
+    if (body->size() + static_cast<size_t>(n) > limit) return BodyRead::kTooLarge;
     body->append(buffer, static_cast<size_t>(n));
   }
 }
@@ -70,13 +76,14 @@ Result<std::unique_ptr<HttpServer>> HttpServer::Start(const HttpServerOptions& o
     return Status::FailedPrecondition("civetweb could not load OpenSSL (libssl.so, libcrypto.so) for HTTPS");
   }
 
-  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  const std::string threads = std::to_string(options.threads > 0 ? options.threads : std::max(16, 8 * cores));
+  const std::string threads = std::to_string(options.connections);
+  const std::string timeout = std::to_string(options.request_timeout.count());
   const std::string ports = options.listen + (server->tls_ ? "s" : "");
   const char* configuration[] = {"listening_ports", ports.c_str(),
                                  "num_threads", threads.c_str(),
                                  // A client that stalls mid-request must not hold a thread for long.
-                                 "request_timeout_ms", "30000",
+                                 "request_timeout_ms", timeout.c_str(),
+                                 "keep_alive_timeout_ms", timeout.c_str(),
                                  "enable_keep_alive", "yes",
                                  // Without it Nagle's algorithm and the client's delayed ACK hold every
                                  // keep-alive reply ~40 ms (92 requests/s instead of ~3 700).
@@ -136,14 +143,34 @@ int HttpServer::HandleRequest(mg_connection* connection, void* data) {
   request.path = info->local_uri_raw != nullptr ? info->local_uri_raw : "";
   request.query = info->query_string != nullptr ? info->query_string : "";
   if (const char* authorization = mg_get_header(connection, "Authorization")) request.authorization = authorization;
+  request.peer = std::string(info->remote_addr) + ":" + std::to_string(info->remote_port);
 
+  // The token, the route and the method are checked before a byte of the body is read.
+  const bool has_body = info->content_length != 0;  // -1: chunked or until close
+  if (std::optional<HttpResponse> refused = server->router_.RefuseBeforeBody(request)) {
+    // The unread body would otherwise be taken for the next request.
+    if (has_body) mg_disable_connection_keep_alive(connection);
+    WriteResponse(connection, *refused);
+    return refused->status;
+  }
   const size_t limit = server->options_.max_body_bytes;
-  const bool too_large = (info->content_length > 0 && static_cast<unsigned long long>(info->content_length) > limit) ||
-                         !ReadBody(connection, limit, &request.body);
-  if (too_large) {
+  BodyRead body = BodyRead::kTooLarge;
+  if (!(info->content_length > 0 && static_cast<unsigned long long>(info->content_length) > limit)) {
+    body = ReadBody(connection, limit, start + server->options_.request_timeout, &request.body);
+  }
+  if (body == BodyRead::kTooSlow) {
+    mg_disable_connection_keep_alive(connection);
+    const HttpResponse late = ErrorResponse(
+        grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED,
+                     "the request body did not arrive within " +
+                         std::to_string(server->options_.request_timeout.count()) + " ms (--http-request-timeout)"),
+        408);
+    WriteResponse(connection, late);
+    return late.status;
+  }
+  if (body == BodyRead::kTooLarge) {
     request.body.clear();
     request.body_limit_exceeded = limit;
-    // The unread rest of the body would otherwise be taken for the next request.
     mg_disable_connection_keep_alive(connection);
   }
 

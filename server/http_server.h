@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstddef>
+#include <chrono>
 #include <memory>
 #include <string>
 
@@ -25,8 +26,13 @@ struct HttpServerOptions {
   // PEM files; both set: HTTPS only.
   std::string tls_cert_file;
   std::string tls_key_file;
-  // Worker threads; 0: 8 per core, at least 16.
-  int threads = 0;
+  // Connections served at once: civetweb gives each open connection one of its threads, an idle or
+  // slow one too, until a deadline ends it — so this many slow clients are needed to delay anyone,
+  // and each costs a thread's memory (README, "Figures": RSS).
+  int connections = 1100;
+  // How long a request's head, and then its body, may take to arrive, and how long an idle
+  // keep-alive connection stays open: past it the connection is closed (408 for a late body).
+  std::chrono::milliseconds request_timeout{10'000};
   // Longer bodies are refused with 413 unread (and the connection closed).
   size_t max_body_bytes = 16 << 20;
 };

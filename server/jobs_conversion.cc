@@ -11,12 +11,13 @@
 namespace comot::server {
 namespace {
 
-constexpr std::array<std::pair<std::string_view, v1::Job::State>, 5> kStates = {{
+constexpr std::array<std::pair<std::string_view, v1::Job::State>, 6> kStates = {{
     {"queued", v1::Job::QUEUED},
     {"running", v1::Job::RUNNING},
     {"succeeded", v1::Job::SUCCEEDED},
     {"failed", v1::Job::FAILED},
     {"cancelled", v1::Job::CANCELLED},
+    {"interrupted", v1::Job::INTERRUPTED},
 }};
 
 }  // namespace
@@ -60,7 +61,7 @@ Result<std::string> JobStateFromProto(int state, std::string_view field) {
     if (state == value) return std::string(name);
   }
   return Status::InvalidArgument(std::string(field) + ": " + std::to_string(state) +
-                                 " is not one of QUEUED, RUNNING, SUCCEEDED, FAILED, CANCELLED");
+                                 " is not one of QUEUED, RUNNING, SUCCEEDED, FAILED, CANCELLED, INTERRUPTED");
 }
 
 Result<GrowthRequest> GrowthRequestFromProto(const v1::GrowLibraryRequest& request) {

@@ -11,8 +11,7 @@
 namespace comot::server {
 
 grpc::Status LibraryApi::CreatePlatform(const v1::CreatePlatformRequest& request, v1::Platform* response) {
-  if (!request.has_description()) return ToGrpcStatus(Status::InvalidArgument("description is missing"));
-  Result<PlatformDescription> description = DescriptionFromProto(request.description(), "description");
+  Result<PlatformDescription> description = NewPlatformFromProto(request);
   if (!description.ok()) return ToGrpcStatus(description.status());
   return Answer(core_.platforms().CreatePlatform(*description), response,
                 [](const PlatformInfo& platform, v1::Platform* out) { ToProto(platform, out); });

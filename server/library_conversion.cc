@@ -1,14 +1,35 @@
 #include "server/library_conversion.h"
 
+#include <array>
+#include <optional>
 #include <string>
 
 #include <nlohmann/json.hpp>
 
 #include "engine/recognition/knowledge_base.h"
 #include "server/types_conversion.h"
+#include "storage/validation.h"
 
 namespace comot::server {
 namespace {
+
+// The length units a new platform may be measured in (types.proto, PlatformDescription.length_unit).
+// Positions, radii, the arena and the robot's physics are all in it, so a name no reader can interpret
+// ("meter", "M") leaves every length of the platform ambiguous to the people and clients reading it.
+// Only new platforms are judged: the bundled ones (data/platforms.json) and those stored already keep
+// theirs. Speed units stay free text — a robot's own scale, such as "sphero speed unit (0-255)", is
+// what physics.speed_unit_per_second translates.
+constexpr std::array<std::string_view, 4> kLengthUnits = {"m", "cm", "mm", "boid"};
+
+// The views the contract offers (library.proto, LibraryVersion.view). The knowledge base comotd
+// ships reads "recognition" (data/knowledge_base.json), and a raw12 library maps the raw features the
+// knowledge base projects itself (engine/transfer/robot_recognition.h). A "recognition7" library would
+// need a knowledge base on DESIGN's seven features, which comotd does not ship, so the contract does
+// not offer it (issue 16).
+std::optional<FeatureView> OfferedViewFromName(std::string_view name) {
+  const std::optional<FeatureView> view = ViewFromName(name);
+  return view == FeatureView::kRecognition7 ? std::nullopt : view;
+}
 
 template <typename T>
 Status ChooseByName(std::string_view field, std::string_view name, std::optional<T> (*from_name)(std::string_view),
@@ -58,13 +79,21 @@ void ToProto(const PlatformInfo& platform, v1::Platform* out) {
   out->set_window_count(static_cast<std::uint64_t>(platform.window_count));
 }
 
+Result<PlatformDescription> NewPlatformFromProto(const v1::CreatePlatformRequest& request) {
+  if (!request.has_description()) return Status::InvalidArgument("description is missing");
+  Result<PlatformDescription> description = DescriptionFromProto(request.description(), "description");
+  if (!description.ok()) return description.status();
+  COMOT_RETURN_IF_ERROR(ValidateOneOf("description.length_unit", description->length_unit, kLengthUnits));
+  return description;
+}
+
 Result<LibraryOptions> LibraryOptionsFromProto(std::string_view mode, std::string_view view,
                                                std::string_view selection, std::string_view balance,
                                                std::string_view configuration) {
   LibraryOptions options;
   COMOT_RETURN_IF_ERROR(ChooseByName("mode", mode, &ModeFromName, "paper, robust", &options.transfer.mode));
   COMOT_RETURN_IF_ERROR(
-      ChooseByName("view", view, &ViewFromName, "recognition, recognition7, raw12", &options.view));
+      ChooseByName("view", view, &OfferedViewFromName, "recognition, raw12", &options.view));
   COMOT_RETURN_IF_ERROR(ChooseByName("selection", selection, &SelectionFromName, "same_name, min_kld, max_kld",
                                      &options.transfer.selection));
   COMOT_RETURN_IF_ERROR(

@@ -13,9 +13,14 @@ namespace comot::server {
 
 void ToProto(const PlatformInfo& platform, v1::Platform* out);
 
+// The platform a CreatePlatform request describes. INVALID_ARGUMENT for a missing description, a
+// bound left out, or a length_unit other than m, cm, mm or boid; the rest of the description is the
+// core's to judge (PlatformCatalog::CreatePlatform).
+Result<PlatformDescription> NewPlatformFromProto(const v1::CreatePlatformRequest& request);
+
 // Library options from their wire names; empty names take the defaults the contract documents
 // (robust, recognition, same_name, class_balanced, grounded). INVALID_ARGUMENT names the field and
-// the choices.
+// the choices: the view is "recognition" or "raw12", the two the contract offers.
 Result<LibraryOptions> LibraryOptionsFromProto(std::string_view mode, std::string_view view,
                                                std::string_view selection, std::string_view balance,
                                                std::string_view configuration);

@@ -4,6 +4,9 @@
 #include <cmath>
 #include <limits>
 #include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
 
 namespace comot::server {
 namespace {
@@ -63,7 +66,133 @@ grpc::Status BadValue(const FieldDescriptor* field, std::string_view text, std::
                                                               std::string(expected));
 }
 
+// google.protobuf.Value, ListValue and their kin have JSON forms of their own, lists of lists among
+// them; their insides are not fields to check.
+bool IsWellKnown(const Descriptor* type) { return type->file()->package() == "google.protobuf"; }
+
+// A SAX handler (nlohmann::json::sax_parse) that walks a JSON body alongside the message types its
+// objects stand for, and stops at the first list inside the list of a repeated field. Each open
+// object knows the message type its keys name (none for a well-known type, or under a key that names
+// no field — the parser refuses that itself), or the value field when it is a map, and the field its
+// current key names; each open list knows the repeated field it fills (none when it fills no checked
+// field) and its current element.
+class NestedListFinder {
+ public:
+  using Json = nlohmann::json;
+
+  explicit NestedListFinder(const Descriptor* type) : type_(type) {}
+
+  // Where the first nested list is, and in which field; empty when there is none.
+  const std::string& found() const { return found_; }
+
+  bool null() { return Value(); }
+  bool boolean(bool) { return Value(); }
+  bool number_integer(Json::number_integer_t) { return Value(); }
+  bool number_unsigned(Json::number_unsigned_t) { return Value(); }
+  bool number_float(Json::number_float_t, const Json::string_t&) { return Value(); }
+  bool string(Json::string_t&) { return Value(); }
+  bool binary(Json::binary_t&) { return Value(); }
+
+  bool start_object(std::size_t) {
+    Level object;
+    if (levels_.empty()) {
+      object.type = type_;
+    } else if (const FieldDescriptor* field = levels_.back().field; field != nullptr) {
+      if (field->is_map()) {
+        object.map_value = field->message_type()->map_value();
+      } else {
+        object.type = CheckedMessageType(field);
+      }
+    }
+    levels_.push_back(std::move(object));
+    return true;
+  }
+
+  bool key(Json::string_t& name) {
+    Level& object = levels_.back();
+    object.key = name;
+    object.field = object.map_value != nullptr ? object.map_value
+                   : object.type != nullptr    ? FindByName(object.type, name)
+                                               : nullptr;
+    return true;
+  }
+
+  bool end_object() { return End(); }
+
+  bool start_array(std::size_t) {
+    const FieldDescriptor* field = levels_.empty() ? nullptr : levels_.back().field;
+    if (field != nullptr && levels_.back().is_list) {
+      found_ = Where() + " is a list inside the list '" + field->name() +
+               "': a repeated field takes one flat list of its values";
+      return false;
+    }
+    Level list;
+    list.is_list = true;
+    const bool message = field != nullptr && field->cpp_type() == FieldDescriptor::CPPTYPE_MESSAGE;
+    const bool checked = field != nullptr && field->is_repeated() && !field->is_map() &&
+                         (!message || CheckedMessageType(field) != nullptr);
+    if (checked) list.field = field;
+    levels_.push_back(std::move(list));
+    return true;
+  }
+
+  bool end_array() { return End(); }
+
+  bool parse_error(std::size_t, const std::string&, const nlohmann::detail::exception&) { return false; }
+
+ private:
+  struct Level {
+    bool is_list = false;
+    const Descriptor* type = nullptr;          // an object's message type
+    const FieldDescriptor* map_value = nullptr;  // an object that is a map: the field of its values
+    const FieldDescriptor* field = nullptr;    // what the current key names, or the field a list fills
+    std::string key;                           // an object's current key
+    size_t index = 0;                          // a list's current element
+  };
+
+  // The message type whose fields the keys of a `field` object name; none for a scalar or a
+  // well-known type.
+  static const Descriptor* CheckedMessageType(const FieldDescriptor* field) {
+    if (field->cpp_type() != FieldDescriptor::CPPTYPE_MESSAGE || IsWellKnown(field->message_type())) return nullptr;
+    return field->message_type();
+  }
+
+  bool Value() {
+    if (!levels_.empty() && levels_.back().is_list) ++levels_.back().index;
+    return true;
+  }
+
+  bool End() {
+    levels_.pop_back();
+    return Value();
+  }
+
+  // The path of the value about to start: "frames[0].robots[1]".
+  std::string Where() const {
+    std::string path;
+    for (const Level& level : levels_) {
+      if (level.is_list) {
+        path += "[" + std::to_string(level.index) + "]";
+      } else {
+        path += (path.empty() ? "" : ".") + level.key;
+      }
+    }
+    return path;
+  }
+
+  const Descriptor* type_;
+  std::vector<Level> levels_;
+  std::string found_;
+};
+
 }  // namespace
+
+grpc::Status CheckNoNestedLists(const Descriptor* type, std::string_view json) {
+  NestedListFinder finder(type);
+  nlohmann::json::sax_parse(json.begin(), json.end(), &finder);
+  if (finder.found().empty()) return grpc::Status::OK;
+  return grpc::Status(grpc::StatusCode::INVALID_ARGUMENT, finder.found());
+}
 
 const FieldDescriptor* FindTextSettableField(const Descriptor* type, std::string_view path) {
   return Resolve(type, path, nullptr);

@@ -2,10 +2,13 @@
 #include "server/message_fields.h"
 
 #include <cmath>
+#include <string>
 
 #include <gtest/gtest.h>
+#include <google/protobuf/struct.pb.h>
 
 #include "comot/v1/library.pb.h"
+#include "comot/v1/telemetry.pb.h"
 #include "comot/v1/tuning.pb.h"
 
 namespace comot::server {
@@ -59,6 +62,30 @@ TEST(MessageFieldsTest, RejectsWhatTextCannotSetNamingTheField) {
   EXPECT_FALSE(SetFieldFromText(&tune, "current_params", "1").ok());  // a message, not a scalar
   EXPECT_EQ(FindTextSettableField(v1::TuneRequest::descriptor(), "current_params"), nullptr);
   EXPECT_NE(FindTextSettableField(v1::TuneRequest::descriptor(), "current_params.pa"), nullptr);
+}
+
+// protobuf's JSON parser (3.21) reads `"robots": [[r], [r], [r]]` as three robots; the check refuses
+// every list inside a repeated field's list, naming where, and leaves all else to the parser.
+TEST(MessageFieldsTest, NestedListsInARepeatedFieldAreRefusedNamingTheField) {
+  const google::protobuf::Descriptor* window = v1::TelemetryWindow::descriptor();
+  const grpc::Status nested = CheckNoNestedLists(
+      window, R"({"gatewayId": "g", "frames": [{"robots": [{"x": 1}, {"x": 2}]}, {"robots": [[{"x": 1}], [{"x": 2}]]}]})");
+  EXPECT_EQ(nested.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(nested.error_message(),
+            "frames[1].robots[0] is a list inside the list 'robots': a repeated field takes one flat list of its values");
+  const std::string frames = CheckNoNestedLists(window, R"({"frames": [[{"seconds": 1}]]})").error_message();
+  EXPECT_TRUE(frames.starts_with("frames[0] is a list inside the list 'frames'")) << frames;
+  const std::string rewards =
+      CheckNoNestedLists(v1::TuneResponse::descriptor(), R"({"rewardTrace": [1, [2, 3]]})").error_message();
+  EXPECT_TRUE(rewards.starts_with("rewardTrace[1] is a list inside the list 'reward_trace'")) << rewards;
+
+  EXPECT_TRUE(CheckNoNestedLists(window, R"({"frames": [{"robots": [{"x": 1}, {"x": 2}]}, {"robots": []}]})").ok());
+  // Whatever is not a nested list is the parser's to judge: lists where no list belongs, unknown
+  // fields, malformed JSON.
+  EXPECT_TRUE(CheckNoNestedLists(window, R"({"frames": [{"seconds": [[1]]}], "unknown": [[1]]})").ok());
+  EXPECT_TRUE(CheckNoNestedLists(window, R"({"frames": [{"robots": [})").ok());
+  // A well-known type's own JSON may hold lists of lists.
+  EXPECT_TRUE(CheckNoNestedLists(google::protobuf::Struct::descriptor(), R"({"matrix": [[1, 2], [3, 4]]})").ok());
 }
 
 }  // namespace

@@ -65,13 +65,19 @@ ServerMetrics::ServerMetrics(std::string_view version)
                            .Register(*registry_)),
       library_behaviours_(prometheus::BuildGauge()
                               .Name("comot_library_behaviours")
-                              .Help("Stored behaviours, by platform and label")
+                              .Help("Behaviours the platform's active transfer library was built from, by label "
+                                    "(random, collective)")
                               .Register(*registry_)),
       jobs_(prometheus::BuildGauge().Name("comot_jobs").Help("Jobs, by state").Register(*registry_)),
       gateways_connected_(prometheus::BuildGauge()
                               .Name("comot_gateways_connected")
                               .Help("Gateways connected now, by platform (0 for a platform without one)")
-                              .Register(*registry_)) {
+                              .Register(*registry_)),
+      streams_open_(prometheus::BuildGauge()
+                        .Name("comot_grpc_streams_open")
+                        .Help("Long-lived gRPC calls (Connect, Upload, WatchJob, TuneLive) open now, by caller "
+                              "(token, anonymous)")
+                        .Register(*registry_)) {
   prometheus::BuildGauge()
       .Name("comot_build_info")
       .Help("comotd build; the value is always 1")
@@ -115,6 +121,10 @@ void ServerMetrics::SetLibraryBehaviours(const std::string& platform, const std:
 
 void ServerMetrics::SetJobs(const std::string& state, uint64_t count) {
   jobs_.Add({{"state", state}}).Set(static_cast<double>(count));
+}
+
+void ServerMetrics::SetStreamsOpen(const std::string& caller, uint64_t count) {
+  streams_open_.Add({{"caller", caller}}).Set(static_cast<double>(count));
 }
 
 void ServerMetrics::SetGatewaysConnected(const std::string& platform, uint64_t count) {

@@ -11,9 +11,10 @@
 //   comot_tune_duration_seconds                        histogram
 //   comot_tune_steps                                   histogram
 //   comot_library_version{platform}                    gauge; the active version
-//   comot_library_behaviours{platform,label}           gauge; behaviours by label
+//   comot_library_behaviours{platform,label}           gauge; the active library's behaviours by label
 //   comot_jobs{state}                                  gauge; jobs by state
 //   comot_gateways_connected{platform}                 gauge; gateways connected now, every platform
+//   comot_grpc_streams_open{caller}                    gauge; long-lived gRPC calls open, "token"/"anonymous"
 //   process_cpu_seconds_total, process_resident_memory_bytes, … (process_metrics.h)
 //
 // `method` is the gRPC method ("comot.v1.LibraryService/GetPlatform") on both transports, so an
@@ -60,11 +61,15 @@ class ServerMetrics {
   void RecordTune(double seconds, uint32_t steps);
 
   void SetLibraryVersion(const std::string& platform, int64_t version);
-  // `label` is "random", "collective" or "unlabelled".
+  // The behaviours the platform's active library was built from; `label` is "random" or "collective"
+  // (a library is built from labelled behaviours only).
   void SetLibraryBehaviours(const std::string& platform, const std::string& label, uint64_t count);
   // `state` is "queued", "running", "succeeded", "failed" or "cancelled".
   void SetJobs(const std::string& state, uint64_t count);
   void SetGatewaysConnected(const std::string& platform, uint64_t count);
+  // Connect, Upload, WatchJob and TuneLive calls open now (stream_limits.h); `caller` is "token" or
+  // "anonymous".
+  void SetStreamsOpen(const std::string& caller, uint64_t count);
 
   // Runs at the start of every Serialize, for values cheapest read when scraped (connected gateways).
   void SetBeforeScrape(std::function<void()> refresh);
@@ -87,6 +92,7 @@ class ServerMetrics {
   prometheus::Family<prometheus::Gauge>& library_behaviours_;
   prometheus::Family<prometheus::Gauge>& jobs_;
   prometheus::Family<prometheus::Gauge>& gateways_connected_;
+  prometheus::Family<prometheus::Gauge>& streams_open_;
   std::function<void()> before_scrape_;
 };
 

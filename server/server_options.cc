@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <charconv>
+#include <cmath>
 #include <filesystem>
 #include <string_view>
 
@@ -47,6 +48,16 @@ Status Bad(std::string_view flag, const std::string& problem) {
   return Status::InvalidArgument(std::string(flag) + ": " + problem);
 }
 
+// A duration flag given in (fractional) seconds.
+void AddSecondsOption(CLI::App* app, const std::string& flag, std::chrono::milliseconds* value,
+                      const std::string& description) {
+  app->add_option_function<double>(
+         flag, [value](double seconds) { *value = std::chrono::milliseconds(std::llround(seconds * 1000.0)); },
+         description)
+      ->check(CLI::PositiveNumber)
+      ->default_str(std::to_string(std::chrono::duration<double>(*value).count()));
+}
+
 }  // namespace
 
 void AddServerOptions(CLI::App* app, ServerOptions* options) {
@@ -66,6 +77,21 @@ void AddServerOptions(CLI::App* app, ServerOptions* options) {
   app->add_option("--tls-key", options->tls_key_file, "PEM private key of --tls-cert");
   app->add_option("--log-level", options->log_level, "trace, debug, info, warn, error, critical or off")
       ->capture_default_str();
+  app->add_option("--max-streams", options->streams.max_streams,
+                  "long-lived gRPC calls (Connect, Upload, WatchJob, TuneLive) open at once with the token")
+      ->capture_default_str();
+  app->add_option("--max-anonymous-streams", options->streams.max_anonymous_streams,
+                  "long-lived gRPC calls open at once without the token (with --allow-anonymous-reads)")
+      ->capture_default_str();
+  AddSecondsOption(app, "--stream-idle-timeout", &options->streams.idle_timeout,
+                   "seconds a stream may keep the server waiting for the client's next message");
+  AddSecondsOption(app, "--stream-max-duration", &options->streams.max_duration,
+                   "seconds one Upload or TuneLive may last");
+  app->add_option("--http-connections", options->http_connections,
+                  "HTTP connections served at once (one civetweb thread each)")
+      ->capture_default_str();
+  AddSecondsOption(app, "--http-request-timeout", &options->http_request_timeout,
+                   "seconds an HTTP request's head and body may take to arrive");
 }
 
 Status ValidateServerOptions(const ServerOptions& options) {
@@ -100,6 +126,14 @@ Status ValidateServerOptions(const ServerOptions& options) {
   if (!options.tls_key_file.empty() && !IsReadableFile(options.tls_key_file)) {
     return Bad("--tls-key", "cannot read '" + options.tls_key_file + "'");
   }
+  if (options.streams.max_streams < 1) return Bad("--max-streams", "must be at least 1");
+  if (options.streams.max_anonymous_streams < 0) return Bad("--max-anonymous-streams", "must not be negative");
+  if (options.streams.idle_timeout.count() < 1) return Bad("--stream-idle-timeout", "must be at least 0.001 s");
+  if (options.streams.max_duration.count() < 1) return Bad("--stream-max-duration", "must be at least 0.001 s");
+  if (options.http_connections < 4 || options.http_connections > kMaxHttpConnections) {
+    return Bad("--http-connections", "must be within [4, " + std::to_string(kMaxHttpConnections) + "]");
+  }
+  if (options.http_request_timeout.count() < 1) return Bad("--http-request-timeout", "must be at least 0.001 s");
   if (std::find(kLogLevels.begin(), kLogLevels.end(), options.log_level) == kLogLevels.end()) {
     return Bad("--log-level", "'" + options.log_level + "' is not one of trace, debug, info, warn, error, critical, off");
   }

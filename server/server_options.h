@@ -3,13 +3,19 @@
 // pairs, readable files) and names the offending flag.
 #pragma once
 
+#include <chrono>
 #include <string>
 
 #include <CLI/CLI.hpp>
 
 #include "engine/common/status.h"
+#include "server/stream_limits.h"
 
 namespace comot::server {
+
+inline constexpr int kDefaultHttpConnections = 1100;
+inline constexpr int kMaxHttpConnections = 16384;
+inline constexpr std::chrono::milliseconds kDefaultHttpRequestTimeout{10'000};
 
 struct ServerOptions {
   // gRPC: "host:port" (IPv6 as "[::1]:50051") or "unix:/path"; port 0 picks a free one.
@@ -29,6 +35,12 @@ struct ServerOptions {
   std::string tls_key_file;
   // trace, debug, info, warn, error, critical or off.
   std::string log_level = "info";
+  // Long-lived gRPC calls: how many at once and how long (stream_limits.h).
+  StreamLimitOptions streams;
+  // HTTP: connections served at once (each holds one of civetweb's threads while open: an idle or
+  // slow one too, until its deadline) and the time a request's head and body may take to arrive.
+  int http_connections = kDefaultHttpConnections;
+  std::chrono::milliseconds http_request_timeout{kDefaultHttpRequestTimeout};
 
   bool tls() const { return !tls_cert_file.empty(); }
 };

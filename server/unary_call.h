@@ -44,7 +44,7 @@ grpc::Status Answer(const Result<T>& result, Resp* response, Convert&& convert) 
 template <typename Api, typename Req, typename Resp>
 grpc::Status ServeUnary(const Authenticator& auth, const ApiMethod& method, const grpc::ServerContext& context,
                         Api& api, ApiHandler<Api, Req, Resp> handler, const Req& request, Resp* response) {
-  if (grpc::Status allowed = auth.Check(method.access, context); !allowed.ok()) return allowed;
+  if (grpc::Status allowed = auth.Check(method.access, context, method.name); !allowed.ok()) return allowed;
   return (api.*handler)(request, response);
 }
 

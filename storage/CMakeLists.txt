@@ -4,6 +4,7 @@ find_package(SQLite3 REQUIRED)
 add_library(comot_storage STATIC
   clock.cc
   database.cc
+  filtered_reads.cc
   frames_codec.cc
   schema.cc
   sqlite_error.cc
@@ -30,6 +31,7 @@ if(COMOT_BUILD_TESTS)
     gtest_discover_tests(${name} TEST_PREFIX "storage." DISCOVERY_TIMEOUT 60)
   endfunction()
 
+  comot_storage_test(filtered_reads_test)
   comot_storage_test(frames_codec_test)
   comot_storage_test(schema_test)
   comot_storage_test(store_test)

@@ -24,8 +24,8 @@ inline constexpr std::array<std::string_view, 3> kBehaviourLabels = {"random", "
 inline constexpr std::array<std::string_view, 2> kWindowLabels = {"random", "collective"};
 inline constexpr std::array<std::string_view, 3> kLibraryOrigins = {"rebuild", "grow", "import"};
 inline constexpr std::array<std::string_view, 2> kJobKinds = {"grow", "rebuild"};
-inline constexpr std::array<std::string_view, 5> kJobStates = {"queued", "running", "succeeded", "failed",
-                                                              "cancelled"};
+inline constexpr std::array<std::string_view, 6> kJobStates = {"queued", "running",   "succeeded",
+                                                              "failed", "cancelled", "interrupted"};
 
 // A platform's behaviours by label.
 struct BehaviourCounts {

@@ -243,7 +243,37 @@ CREATE TRIGGER growth_history_is_append_only_on_update BEFORE UPDATE ON growth_h
 BEGIN SELECT RAISE(ABORT, 'growth history is append-only: it cannot be changed'); END;
 )sql";
 
-constexpr std::array<Migration, 3> kMigrations = {{
+// Version 4. Jobs gain the state "interrupted" (issue 16): a job the server stopped — shut down while
+// it ran, or found running after a crash — was "cancelled" or "failed", indistinguishable from a
+// user's cancel or a real failure. SQLite cannot alter a CHECK, so the table is rebuilt (foreign keys
+// off: library versions reference jobs) with the same rows; jobs an earlier release marked failed at
+// a restart take the new state.
+constexpr std::string_view kInterruptedJobs = R"sql(
+CREATE TABLE jobs_v4 (
+  id TEXT PRIMARY KEY NOT NULL CONSTRAINT "job id must not be empty" CHECK (length(id) > 0),
+  kind TEXT NOT NULL CONSTRAINT "job kind must be grow or rebuild" CHECK (kind IN ('grow', 'rebuild')),
+  platform TEXT NOT NULL REFERENCES platforms(name),
+  state TEXT NOT NULL
+    CONSTRAINT "job state must be queued, running, succeeded, failed, cancelled or interrupted"
+    CHECK (state IN ('queued', 'running', 'succeeded', 'failed', 'cancelled', 'interrupted')),
+  progress REAL NOT NULL CONSTRAINT "job progress must be within [0, 1]" CHECK (progress BETWEEN 0 AND 1),
+  message TEXT NOT NULL,
+  spec_json TEXT NOT NULL CONSTRAINT "spec_json must be valid JSON" CHECK (json_valid(spec_json)),
+  result_json TEXT NOT NULL CONSTRAINT "result_json must be valid JSON" CHECK (json_valid(result_json)),
+  created_at INTEGER NOT NULL,
+  updated_at INTEGER NOT NULL
+) STRICT;
+INSERT INTO jobs_v4 (id, kind, platform, state, progress, message, spec_json, result_json, created_at, updated_at)
+  SELECT id, kind, platform,
+         CASE WHEN state = 'failed' AND message = 'interrupted by server restart' THEN 'interrupted' ELSE state END,
+         progress, message, spec_json, result_json, created_at, updated_at
+  FROM jobs;
+DROP TABLE jobs;
+ALTER TABLE jobs_v4 RENAME TO jobs;
+CREATE INDEX jobs_by_state ON jobs (state);
+)sql";
+
+constexpr std::array<Migration, 4> kMigrations = {{
     {"platforms, behaviours, telemetry windows, jobs, library versions, active versions, growth history, "
      "artefacts",
      kInitialSchema, false},
@@ -252,6 +282,7 @@ constexpr std::array<Migration, 3> kMigrations = {{
     {"library versions record their configuration transfer; growth steps record the tuned behaviour's label, "
      "ground-truth share, library fraction and exploration",
      kConfigurationsAndVerifiedGrowthSteps, false},
+    {"jobs the server stopped are marked interrupted", kInterruptedJobs, true},
 }};
 
 // Runs one migration and its version bump as one transaction. A migration that rebuilds a table

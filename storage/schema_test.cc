@@ -260,5 +260,34 @@ TEST(Schema, AnUnopenablePathIsReportedWithThePath) {
   EXPECT_THAT(store.status().message(), HasSubstr((blocker / "comot.db").string()));
 }
 
+// Version 4: jobs an earlier release marked failed at a restart become interrupted; real failures
+// and every other row stay as they were, and library versions still name their jobs.
+TEST(Schema, AVersionThreeFileMarksJobsItsRestartsFailedInterrupted) {
+  TestTempDir dir;
+  const std::filesystem::path path = dir.path() / "comot.db";
+  {
+    Result<Database> database = Database::Open(path);
+    ASSERT_TRUE(database.ok());
+    ASSERT_TRUE(ApplyMigrations(*database, SchemaMigrations().first(3)).ok());
+    ASSERT_TRUE(database
+                    ->Exec(R"sql(
+      INSERT INTO platforms VALUES ('pioneer3dx', '{}', '{}', 1, 0);
+      INSERT INTO jobs VALUES
+        ('restarted', 'grow', 'pioneer3dx', 'failed', 0.5, 'interrupted by server restart', '{}', 'null', 1, 2),
+        ('broken', 'grow', 'pioneer3dx', 'failed', 0.2, 'gateway left', '{}', 'null', 1, 2),
+        ('done', 'grow', 'pioneer3dx', 'succeeded', 1, 'balanced', '{}', '{}', 1, 2);
+    )sql")
+                    .ok());
+  }
+  Result<std::unique_ptr<Store>> store = Store::Open(path);
+  ASSERT_TRUE(store.ok()) << store.status().message();
+  EXPECT_EQ(UserVersion(path), static_cast<std::int64_t>(SchemaMigrations().size()));
+  EXPECT_EQ((*store)->GetJob("restarted")->state, "interrupted");
+  EXPECT_EQ((*store)->GetJob("restarted")->progress, 0.5);
+  EXPECT_EQ((*store)->GetJob("broken")->state, "failed");
+  EXPECT_EQ((*store)->GetJob("done")->state, "succeeded");
+  EXPECT_EQ((*store)->ListJobs("interrupted")->size(), 1u);
+}
+
 }  // namespace
 }  // namespace comot

@@ -30,6 +30,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -101,6 +102,11 @@ class Store {
   // NOT_FOUND for an unknown id, FAILED_PRECONDITION when it already has a label.
   Result<BehaviourRecord> LabelBehaviour(std::int64_t id, std::string_view label);
   Result<std::vector<BehaviourRecord>> ListBehaviours(std::string_view platform);  // by id
+  // The platform's behaviours with telemetry windows and one of `labels`, by id: the robot data of a
+  // library, found on the label index however many other behaviours (unlabelled recordings) the
+  // platform has. INVALID_ARGUMENT for an empty list or an unknown label.
+  Result<std::vector<BehaviourRecord>> ListBehavioursWithWindows(std::string_view platform,
+                                                                 std::span<const std::string_view> labels);
 
   // --- Telemetry windows -----------------------------------------------------------------------
   // Stores a window, or acknowledges a retry: when (gateway id, sequence) is already stored with the
@@ -145,7 +151,7 @@ class Store {
   Result<JobRecord> GetJob(std::string_view id);  // NOT_FOUND
   // Every job, or those in one state, oldest first.
   Result<std::vector<JobRecord>> ListJobs(std::optional<std::string_view> state = std::nullopt);
-  // Marks jobs left queued or running by a previous process as failed with kInterruptedJobMessage;
+  // Marks jobs left queued or running by a previous process interrupted, with kInterruptedJobMessage;
   // returns how many. Open calls it.
   Result<int> RecoverInterruptedJobs();
 

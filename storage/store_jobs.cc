@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "storage/filtered_reads.h"
 #include "storage/store.h"
 #include "storage/transaction.h"
 #include "storage/validation.h"
@@ -14,7 +15,7 @@ namespace {
 constexpr std::string_view kJobColumns =
     "id, kind, platform, state, progress, message, spec_json, result_json, created_at, updated_at";
 constexpr std::string_view kNoResultJson = "null";
-constexpr std::array<std::string_view, 3> kFinalJobStates = {"succeeded", "failed", "cancelled"};
+constexpr std::array<std::string_view, 4> kFinalJobStates = {"succeeded", "failed", "cancelled", "interrupted"};
 
 JobRecord ReadJob(const Statement& row) {
   return {row.ColumnText(0), row.ColumnText(1), row.ColumnText(2), row.ColumnText(3),  row.ColumnDouble(4),
@@ -121,10 +122,10 @@ Result<std::vector<JobRecord>> Store::ListJobs(std::optional<std::string_view> s
   if (state) {
     if (Status s = ValidateOneOf("state", *state, kJobStates); !s.ok()) return s;
   }
-  Result<Statement> query = database_.Prepare("SELECT " + std::string(kJobColumns) +
-                                              " FROM jobs WHERE ?1 IS NULL OR state = ?1 ORDER BY created_at, rowid");
+  Result<Statement> query =
+      database_.Prepare(SelectJobsSql(kJobColumns, state ? JobScope::kOneState : JobScope::kAll));
   if (!query.ok()) return query.status();
-  query->BindAll(state);
+  if (state) query->BindAll(*state);
   std::vector<JobRecord> jobs;
   for (;;) {
     Result<bool> row = query->Step();
@@ -137,7 +138,7 @@ Result<std::vector<JobRecord>> Store::ListJobs(std::optional<std::string_view> s
 Result<int> Store::RecoverInterruptedJobs() {
   std::lock_guard lock(mutex_);
   Result<Statement> recover = database_.Prepare(
-      "UPDATE jobs SET state = 'failed', message = ?, updated_at = ? WHERE state IN ('queued', 'running') "
+      "UPDATE jobs SET state = 'interrupted', message = ?, updated_at = ? WHERE state IN ('queued', 'running') "
       "RETURNING id");
   if (!recover.ok()) return recover.status();
   recover->BindAll(kInterruptedJobMessage, Now());

@@ -130,7 +130,7 @@ TEST_F(JobsTest, JobsAreListedOldestFirstAndByState) {
   EXPECT_TRUE(store().ListJobs("failed")->empty());
 }
 
-TEST_F(JobsTest, ReopeningFailsJobsAPreviousProcessLeftUnfinished) {
+TEST_F(JobsTest, ReopeningMarksJobsAPreviousProcessLeftUnfinishedInterrupted) {
   const JobRecord queued = Create("queued-job");
   const JobRecord running = Create("running-job");
   const JobRecord succeeded = Create("succeeded-job");
@@ -145,7 +145,7 @@ TEST_F(JobsTest, ReopeningFailsJobsAPreviousProcessLeftUnfinished) {
   for (const std::string& id : {queued.id, running.id}) {
     Result<JobRecord> job = store().GetJob(id);
     ASSERT_TRUE(job.ok());
-    EXPECT_EQ(job->state, "failed") << id;
+    EXPECT_EQ(job->state, "interrupted") << id;
     EXPECT_EQ(job->message, "interrupted by server restart") << id;
     EXPECT_EQ(job->updated_at_ms, now_ms_.load()) << id;
   }
@@ -153,7 +153,7 @@ TEST_F(JobsTest, ReopeningFailsJobsAPreviousProcessLeftUnfinished) {
   EXPECT_EQ(store().GetJob(succeeded.id)->state, "succeeded");
   EXPECT_EQ(store().GetJob(succeeded.id)->message, "done");
   EXPECT_EQ(store().GetJob(cancelled.id)->state, "cancelled");
-  EXPECT_EQ(store().ListJobs("failed")->size(), 2u);
+  EXPECT_EQ(store().ListJobs("interrupted")->size(), 2u);
 
   Result<int> again = store().RecoverInterruptedJobs();
   ASSERT_TRUE(again.ok());
@@ -162,7 +162,7 @@ TEST_F(JobsTest, ReopeningFailsJobsAPreviousProcessLeftUnfinished) {
   Result<int> recovered = store().RecoverInterruptedJobs();
   ASSERT_TRUE(recovered.ok());
   EXPECT_EQ(*recovered, 1);
-  EXPECT_EQ(store().GetJob(fresh.id)->state, "failed");
+  EXPECT_EQ(store().GetJob(fresh.id)->state, "interrupted");
 }
 
 }  // namespace

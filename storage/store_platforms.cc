@@ -1,6 +1,7 @@
 // Platforms, their behaviours, and first-start seeding.
 #include <string>
 
+#include "storage/filtered_reads.h"
 #include "storage/store.h"
 #include "storage/transaction.h"
 #include "storage/validation.h"
@@ -43,6 +44,16 @@ BehaviourRecord ReadBehaviour(const Statement& row) {
   behaviour.created_at_ms = row.ColumnInt64(kFirstParamColumn + kParamCount);
   behaviour.window_count = row.ColumnInt64(kFirstParamColumn + kParamCount + 1);
   return behaviour;
+}
+
+Result<std::vector<BehaviourRecord>> ReadBehaviours(Statement& query) {
+  std::vector<BehaviourRecord> behaviours;
+  for (;;) {
+    Result<bool> row = query.Step();
+    if (!row.ok()) return row.status();
+    if (!*row) return behaviours;
+    behaviours.push_back(ReadBehaviour(query));
+  }
 }
 
 Result<std::string> LabelForIntent(const Preset& preset) {
@@ -198,13 +209,22 @@ Result<std::vector<BehaviourRecord>> Store::ListBehaviours(std::string_view plat
                                               " FROM behaviours WHERE platform = ? ORDER BY id");
   if (!query.ok()) return query.status();
   query->BindAll(platform);
-  std::vector<BehaviourRecord> behaviours;
-  for (;;) {
-    Result<bool> row = query->Step();
-    if (!row.ok()) return row.status();
-    if (!*row) return behaviours;
-    behaviours.push_back(ReadBehaviour(*query));
+  return ReadBehaviours(*query);
+}
+
+Result<std::vector<BehaviourRecord>> Store::ListBehavioursWithWindows(std::string_view platform,
+                                                                      std::span<const std::string_view> labels) {
+  std::lock_guard lock(mutex_);
+  if (labels.empty()) return Status::InvalidArgument("labels must name at least one label");
+  for (std::string_view label : labels) {
+    if (Status s = ValidateOneOf("label", label, kBehaviourLabels); !s.ok()) return s;
   }
+  if (Status s = RequirePlatformLocked(platform); !s.ok()) return s;
+  Result<Statement> query = database_.Prepare(SelectBehavioursWithWindowsSql(kBehaviourColumns, labels.size()));
+  if (!query.ok()) return query.status();
+  query->BindAll(platform);
+  for (std::size_t k = 0; k < labels.size(); ++k) query->Bind(static_cast<int>(k) + 2, labels[k]);
+  return ReadBehaviours(*query);
 }
 
 Result<int> Store::SeedPlatforms(const std::vector<SeedPlatform>& seeds) {

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <string>
 
+#include "storage/filtered_reads.h"
 #include "storage/frames_codec.h"
 #include "storage/store.h"
 #include "storage/transaction.h"
@@ -54,6 +55,15 @@ std::string FirstDifference(const TelemetryWindow& stored, const TelemetryWindow
   if (stored.label != retried.label) return "label";
   if (stored.frames_blob != retried.frames_blob) return "frames_blob";
   return {};
+}
+
+WindowScope ScopeOf(std::optional<std::int64_t> behaviour_id) {
+  return behaviour_id ? WindowScope::kOneBehaviour : WindowScope::kPlatform;
+}
+
+void BindScope(Statement& query, std::string_view platform, std::optional<std::int64_t> behaviour_id) {
+  query.BindAll(platform);
+  if (behaviour_id) query.Bind(2, *behaviour_id);
 }
 
 }  // namespace
@@ -137,12 +147,9 @@ Result<std::vector<TelemetryWindow>> Store::ListWindows(std::string_view platfor
                                                         std::optional<std::int64_t> behaviour_id) {
   std::lock_guard lock(mutex_);
   if (Status s = RequirePlatformLocked(platform); !s.ok()) return s;
-  Result<Statement> query =
-      database_.Prepare("SELECT " + std::string(kWindowColumns) +
-                        " FROM telemetry_windows WHERE platform = ?1 AND (?2 IS NULL OR behaviour_id = ?2) "
-                        "ORDER BY id");
+  Result<Statement> query = database_.Prepare(SelectWindowsSql(kWindowColumns, ScopeOf(behaviour_id)));
   if (!query.ok()) return query.status();
-  query->BindAll(platform, behaviour_id);
+  BindScope(*query, platform, behaviour_id);
   std::vector<TelemetryWindow> windows;
   for (;;) {
     Result<bool> row = query->Step();
@@ -155,10 +162,9 @@ Result<std::vector<TelemetryWindow>> Store::ListWindows(std::string_view platfor
 Result<std::int64_t> Store::CountWindows(std::string_view platform, std::optional<std::int64_t> behaviour_id) {
   std::lock_guard lock(mutex_);
   if (Status s = RequirePlatformLocked(platform); !s.ok()) return s;
-  Result<Statement> query = database_.Prepare(
-      "SELECT COUNT(*) FROM telemetry_windows WHERE platform = ?1 AND (?2 IS NULL OR behaviour_id = ?2)");
+  Result<Statement> query = database_.Prepare(CountWindowsSql(ScopeOf(behaviour_id)));
   if (!query.ok()) return query.status();
-  query->BindAll(platform, behaviour_id);
+  BindScope(*query, platform, behaviour_id);
   Result<bool> row = query->Step();
   if (!row.ok()) return row.status();
   return query->ColumnInt64(0);

@@ -11,6 +11,8 @@
 namespace comot {
 namespace {
 
+using ::testing::AllOf;
+using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 
 class TelemetryTest : public StoreTest {
@@ -255,6 +257,53 @@ TEST_F(TelemetryTest, StoredWindowCountsFollowEveryInsertRetryRefusalAndDeletion
   EXPECT_EQ(store().GetBehaviour(pr1->id)->window_count, 1);
   expect_counts_match("after deletions");
   EXPECT_EQ(store().GetPlatform("spherobolt")->window_count, 0);
+}
+
+// What a library is built from: the behaviours of the labels asked that have windows on the
+// platform, by id whatever their label, and nothing of other platforms.
+TEST_F(TelemetryTest, BehavioursWithWindowsAreThoseOfTheLabelsAskedThatHaveTelemetryById) {
+  std::vector<BehaviourRecord> added;
+  for (const auto& [name, label] : {std::pair{"PC1", "collective"}, std::pair{"PR1", "random"},
+                                    std::pair{"PU1", "unlabelled"}, std::pair{"PR2", "random"},
+                                    std::pair{"PC2", "collective"}}) {
+    Result<BehaviourRecord> b = store().AddBehaviour({0, "pioneer3dx", name, "preset", label, TestParams(), 0});
+    ASSERT_TRUE(b.ok()) << b.status().message();
+    added.push_back(*b);
+  }
+  Result<BehaviourRecord> other = store().AddBehaviour({0, "spherobolt", "SR1", "preset", "random", TestParams(), 0});
+  ASSERT_TRUE(other.ok());
+  std::int64_t sequence = 0;
+  for (std::int64_t id : {added[0].id, added[1].id, added[2].id, added[4].id, added[4].id}) {  // PR2 has none
+    TelemetryWindow window = TestWindow("pioneer3dx", "gw-1", ++sequence);
+    window.behaviour_id = id;
+    ASSERT_TRUE(store().InsertWindow(window).ok());
+  }
+  TelemetryWindow elsewhere = TestWindow("spherobolt", "gw-2", 1);
+  elsewhere.behaviour_id = other->id;
+  ASSERT_TRUE(store().InsertWindow(elsewhere).ok());
+
+  const auto names = [&](std::vector<std::string_view> labels) {
+    Result<std::vector<BehaviourRecord>> found = store().ListBehavioursWithWindows("pioneer3dx", labels);
+    EXPECT_TRUE(found.ok()) << found.status().message();
+    std::vector<std::string> out;
+    for (const BehaviourRecord& b : found.ok() ? *found : std::vector<BehaviourRecord>{}) out.push_back(b.name);
+    return out;
+  };
+  EXPECT_THAT(names({"random", "collective"}), ElementsAre("PC1", "PR1", "PC2"));
+  EXPECT_THAT(names({"random"}), ElementsAre("PR1"));
+  EXPECT_THAT(names({"unlabelled"}), ElementsAre("PU1"));
+  const std::vector<std::string_view> collective = {"collective"};
+  Result<std::vector<BehaviourRecord>> found = store().ListBehavioursWithWindows("pioneer3dx", collective);
+  ASSERT_TRUE(found.ok());
+  ASSERT_EQ(found->size(), 2u);
+  EXPECT_EQ((*found)[1].id, added[4].id);
+  EXPECT_EQ((*found)[1].window_count, 2);
+
+  const std::vector<std::string_view> none, unknown = {"swarm"};
+  EXPECT_EQ(store().ListBehavioursWithWindows("pioneer3dx", none).status().code(), Status::Code::kInvalidArgument);
+  EXPECT_THAT(store().ListBehavioursWithWindows("pioneer3dx", unknown).status().message(),
+              AllOf(HasSubstr("label"), HasSubstr("swarm"), HasSubstr("must be one of random, collective")));
+  EXPECT_EQ(store().ListBehavioursWithWindows("roomba", collective).status().code(), Status::Code::kNotFound);
 }
 
 TEST_F(TelemetryTest, PlatformsCountTheirBehavioursByLabel) {

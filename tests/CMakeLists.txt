@@ -49,6 +49,7 @@ if(TARGET comotd)
 endif()
 
 add_subdirectory(prometheus)
+add_subdirectory(reliability)
 if(TARGET comotd)
   add_subdirectory(ui)
 endif()

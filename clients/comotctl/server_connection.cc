@@ -9,7 +9,8 @@ const char kServerExitCodesHelp[] =
     "Exit codes: 0 success, 1 other errors, 2 bad configuration flags, 3 NOT_FOUND, 4 INVALID_ARGUMENT "
     "(also: the server rejected uploaded windows), 5 UNAUTHENTICATED (token missing or wrong), "
     "6 FAILED_PRECONDITION (e.g. no active library, no gateway connected), 7 UNAVAILABLE or DEADLINE_EXCEEDED "
-    "(also: health not SERVING), 8 ALREADY_EXISTS, 9 watched job FAILED, 10 watched job CANCELLED.";
+    "(also: health not SERVING), 8 ALREADY_EXISTS, 9 watched job FAILED, 10 watched job CANCELLED, "
+    "11 watched job INTERRUPTED (the server stopped).";
 
 void AddConnectionOptions(CLI::App* command, ConnectionOptions& options) {
   CLI::Option_group* group = command->add_option_group("Server connection");

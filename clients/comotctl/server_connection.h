@@ -21,6 +21,7 @@ namespace comot::cli {
 namespace server_exit {
 inline constexpr int kJobFailed = 9;      // a watched job ended FAILED
 inline constexpr int kJobCancelled = 10;  // a watched job ended CANCELLED
+inline constexpr int kJobInterrupted = 11;  // a watched job ended INTERRUPTED (the server stopped)
 }  // namespace server_exit
 
 // The --help footer that documents the codes above.

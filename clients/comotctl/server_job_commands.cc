@@ -39,7 +39,8 @@ std::string JobsTable(const v1::ListJobsResponse& response) {
 }
 
 bool Finished(v1::Job::State state) {
-  return state == v1::Job::SUCCEEDED || state == v1::Job::FAILED || state == v1::Job::CANCELLED;
+  return state == v1::Job::SUCCEEDED || state == v1::Job::FAILED || state == v1::Job::CANCELLED ||
+         state == v1::Job::INTERRUPTED;
 }
 
 // Registers `name ID` whose callback runs `action` on the id.
@@ -84,6 +85,9 @@ void WatchJob(ServerSession& session, const std::string& job_id) {
     throw CommandError("job " + job_id + " failed: " + job.message(), server_exit::kJobFailed);
   }
   if (job.state() == v1::Job::CANCELLED) throw CommandError("job " + job_id + " was cancelled", server_exit::kJobCancelled);
+  if (job.state() == v1::Job::INTERRUPTED) {
+    throw CommandError("job " + job_id + " was interrupted: " + job.message(), server_exit::kJobInterrupted);
+  }
 }
 
 void AddServerJobCommands(CLI::App& server, const SessionPtr& session) {
@@ -102,8 +106,9 @@ void AddServerJobCommands(CLI::App& server, const SessionPtr& session) {
                                                                                 {"running", v1::Job::RUNNING},
                                                                                 {"succeeded", v1::Job::SUCCEEDED},
                                                                                 {"failed", v1::Job::FAILED},
-                                                                                {"cancelled", v1::Job::CANCELLED}}))
-      ->option_text("queued|running|succeeded|failed|cancelled");
+                                                                                {"cancelled", v1::Job::CANCELLED},
+                                                                                {"interrupted", v1::Job::INTERRUPTED}}))
+      ->option_text("queued|running|succeeded|failed|cancelled|interrupted");
   list->callback([session, o, state] {
     v1::ListJobsRequest request;
     request.set_platform(o->platform);

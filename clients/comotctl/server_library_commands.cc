@@ -45,8 +45,8 @@ struct BuildFlags {
 void AddBuildFlags(CLI::App* command, BuildFlags& f) {
   command->add_option("--mode", f.mode, "paper (Eq. 3) or robust (location and scale, clamped)")
       ->check(CLI::IsMember({"paper", "robust"}));
-  command->add_option("--view", f.view, "Temporal features: recognition, recognition7 or raw12")
-      ->check(CLI::IsMember({"recognition", "recognition7", "raw12"}));
+  command->add_option("--view", f.view, "Temporal features: recognition or raw12 (the server's knowledge base reads those)")
+      ->check(CLI::IsMember({"recognition", "raw12"}));
   command->add_option("--selection", f.selection, "Similar feature S': same_name, min_kld or max_kld")
       ->check(CLI::IsMember({"same_name", "min_kld", "max_kld"}));
   command->add_option("--balance", f.balance, "Class share of the boid statistics: class_balanced or robot_share")

@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <limits>
 #include <string>
 #include <string_view>
 
@@ -100,6 +101,11 @@ Result<LabelledDataset> ReadUciCsv(std::istream& in, int agents) {
       } else if (!header) {
         if (!std::isfinite(value)) {
           return LineError(line_number, column, "value is not finite");
+        }
+        // Features are kept as float32: casting a value beyond its range is undefined behaviour
+        // (in practice infinity, which WriteUciCsv writes and this reader then refuses).
+        if (std::fabs(value) > std::numeric_limits<float>::max()) {
+          return LineError(line_number, column, "value is beyond the float32 range");
         }
         if (column == expected_columns) {
           if (value != 0.0 && value != 1.0) {

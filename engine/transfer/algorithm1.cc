@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <string>
 
 namespace comot {
 
@@ -29,6 +31,19 @@ std::optional<SimilarFeature> SelectionFromName(std::string_view name) {
   return std::nullopt;
 }
 
+Status ValidateBins(std::int64_t bins, std::string_view field) {
+  if (bins >= kMinBins && bins <= kMaxBins) return Status::Ok();
+  return Status::InvalidArgument(std::string(field) + " must be within [" + std::to_string(kMinBins) + ", " +
+                                 std::to_string(kMaxBins) + "], got " + std::to_string(bins));
+}
+
+Status ValidateSmoothing(double smoothing, std::string_view field) {
+  if (smoothing > 0.0 && smoothing <= kMaxSmoothing) return Status::Ok();
+  char text[64];
+  std::snprintf(text, sizeof text, " must be within (0, %g], got %g", kMaxSmoothing, smoothing);
+  return Status::InvalidArgument(std::string(field) + text);
+}
+
 double KullbackLeibler(const std::vector<double>& p, const std::vector<double>& q) {
   double d = 0.0;
   for (size_t i = 0; i < p.size(); ++i) {
@@ -51,9 +66,8 @@ Result<TransferMapping> BuildMapping(const DistributionSet& source, const Distri
   if (source.width() == 0 || target.width() == 0 || source.rows() == 0 || target.rows() == 0) {
     return Status::InvalidArgument("transfer: a table is empty");
   }
-  if (options.bins < 2 || !(options.smoothing > 0.0)) {
-    return Status::InvalidArgument("transfer: need at least 2 bins and a positive smoothing");
-  }
+  COMOT_RETURN_IF_ERROR(ValidateBins(options.bins, "transfer: bins"));
+  COMOT_RETURN_IF_ERROR(ValidateSmoothing(options.smoothing, "transfer: smoothing"));
   if (options.selection == SimilarFeature::kSameName && source.names != target.names) {
     return Status::InvalidArgument("transfer: same_name selection needs the same features in the same order (source has " +
                                    std::to_string(source.width()) + ", target " + std::to_string(target.width()) + ")");

@@ -6,6 +6,7 @@
 // of rows × features: configuration parameters and temporal features alike.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -29,9 +30,23 @@ std::optional<SimilarFeature> SelectionFromName(std::string_view name);
 struct TransferOptions {
   TransferMode mode = TransferMode::kRobust;
   SimilarFeature selection = SimilarFeature::kSameName;
-  int bins = 50;
-  double smoothing = 1.0;  // additive (Laplace) pseudo-count per bin
+  int bins = 50;           // kMinBins … kMaxBins
+  double smoothing = 1.0;  // additive (Laplace) pseudo-count per bin, (0, kMaxSmoothing]
 };
+
+// The options Algorithm 1 accepts, and so all a library document may hold (TransferLibrary::FromJson
+// checks its options by these same rules). One bin has no shape to compare; the boid statistics keep
+// 256-bin histograms (data/source_statistics.json), which common bins finer than 4096 only resample.
+// The builder smooths by one pseudo-row per bin: the bound leaves six orders of magnitude above that
+// and refuses what would make a probability zero or negative (smoothing ≤ 0) or every histogram
+// uniform (1e308).
+inline constexpr int kMinBins = 2;
+inline constexpr int kMaxBins = 4096;
+inline constexpr double kMaxSmoothing = 1e6;
+// INVALID_ARGUMENT "<field> must be within [2, 4096], got 0".
+Status ValidateBins(std::int64_t bins, std::string_view field);
+// INVALID_ARGUMENT "<field> must be within (0, 1e+06], got -1".
+Status ValidateSmoothing(double smoothing, std::string_view field);
 
 // KLD(P || Q) = Σ p · log(p / q); both smoothed, so every q > 0.
 double KullbackLeibler(const std::vector<double>& p, const std::vector<double>& q);

@@ -82,7 +82,12 @@ struct TransferLibrary {
   void FeaturesToBoids(double* rows, size_t n) const;
 
   std::string ToJson() const;
-  // Rejects malformed documents with a message naming the field.
+  // Reads what ToJson writes. INVALID_ARGUMENT, naming the first bad field by its JSON path
+  // ("features_r2b.features[3].source_stats.min 5 exceeds max 2"), for a malformed document and for
+  // every value no library BuildLibrary makes can hold: numbers beyond float32's range, statistics
+  // with min > max or negative spreads, options outside ValidateBins/ValidateSmoothing or other than
+  // those each mapping is built with, KLDs that are negative or not the ones their selection picks,
+  // counts that do not add up. Stored versions and imports are read by this one rule.
   static Result<TransferLibrary> FromJson(std::string_view text);
 };
 

@@ -20,7 +20,9 @@ constexpr std::string_view kGrowKind = "grow";
 constexpr int kMaxGrowthSteps = 1000;
 constexpr int kMaxInitialRandomBehaviours = 1000;
 
-bool IsFinal(std::string_view state) { return state == "succeeded" || state == "failed" || state == "cancelled"; }
+bool IsFinal(std::string_view state) {
+  return state == "succeeded" || state == "failed" || state == "cancelled" || state == "interrupted";
+}
 
 bool Differs(const JobRecord& a, const JobRecord& b) {
   return a.state != b.state || a.progress != b.progress || a.message != b.message || a.result_json != b.result_json ||
@@ -139,7 +141,7 @@ Result<JobRecord> JobRunner::StartGrowth(std::string_view platform, const Growth
   if (shut_down_) return Status::FailedPrecondition("the server is shutting down");
   JoinFinishedWorkersLocked();
   for (const auto& [id, worker] : workers_) {
-    if (worker->platform == platform) {
+    if (worker->platform == platform && !worker->finishing) {
       return Status::FailedPrecondition("growth job " + id + " is already running for platform " +
                                         std::string(platform));
     }
@@ -256,6 +258,9 @@ void JobRunner::RunGrowth(GrowthPlan& plan, Worker& worker) {
     final_update.state = "succeeded";
     final_update.progress = 1.0;
     final_update.message = StopMessage(*grown, spec);
+  } else if (grown.status().code() == Status::Code::kCancelled && worker.interrupted) {
+    final_update.state = "interrupted";
+    final_update.message = "interrupted: the server shut down" + after;
   } else if (grown.status().code() == Status::Code::kCancelled) {
     final_update.state = "cancelled";
     final_update.message = "cancelled" + after;
@@ -263,8 +268,14 @@ void JobRunner::RunGrowth(GrowthPlan& plan, Worker& worker) {
     final_update.state = "failed";
     final_update.message = grown.status().message();
   }
-  // A failure here leaves the job "running" in the store until the next start marks it failed; there
-  // is nobody left to report it to.
+  // The platform is free before anyone can see the job ended: a client that waits for it and starts
+  // the next must not find it still taken (issue 16).
+  {
+    std::lock_guard lock(workers_mutex_);
+    worker.finishing = true;
+  }
+  // A failure here leaves the job "running" in the store until the next start marks it interrupted;
+  // there is nobody left to report it to.
   UpdateJob(id, final_update, "running");
 }
 
@@ -316,12 +327,20 @@ Result<JobRecord> JobRunner::WaitForJobChange(std::string_view id, const std::op
   }
 }
 
+std::uint64_t JobRunner::ChangeCount() {
+  std::lock_guard lock(change_mutex_);
+  return changes_;
+}
+
 void JobRunner::Shutdown() {
   std::map<std::string, std::unique_ptr<Worker>> workers;
   {
     std::lock_guard lock(workers_mutex_);
     shut_down_ = true;
-    for (auto& [id, worker] : workers_) worker->cancel = true;
+    for (auto& [id, worker] : workers_) {
+      worker->interrupted = true;
+      worker->cancel = true;
+    }
     workers.swap(workers_);
   }
   for (auto& [id, worker] : workers) worker->thread.join();

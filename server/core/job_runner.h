@@ -11,10 +11,11 @@
 // no library version names it.
 //
 // Jobs live in the store, so they survive the process: GetJob/ListJobs read it, and jobs a crash left
-// running are marked failed when the store opens. Cancelling sets a flag the loop checks before each
-// store and while waiting on a gateway; the job then ends "cancelled" and keeps the iterations it
+// running are marked "interrupted" when the store opens. Cancelling sets a flag the loop checks before
+// each store and while waiting on a gateway; the job then ends "cancelled" and keeps the iterations it
 // stored (each is a complete version). WaitForJobChange lets a front end stream a job's progress
-// without polling. Shutdown cancels running jobs and joins their workers.
+// without polling. Shutdown stops running jobs the same way, but they end "interrupted", so a
+// client can tell the server's stop from a user's cancel; it joins their workers.
 #pragma once
 
 #include <atomic>
@@ -81,14 +82,20 @@ class JobRunner {
   // `timeout`.
   Result<JobRecord> WaitForJobChange(std::string_view id, const std::optional<JobRecord>& last_seen,
                                      std::chrono::milliseconds timeout);
+  // Grows with every change of any job: a watcher that cannot block reads a job again only when it
+  // has moved.
+  std::uint64_t ChangeCount();
 
-  // Cancels every running job and waits for its worker; no job can be started afterwards.
+  // Stops every running job (it ends "interrupted") and waits for its worker; no job can be started
+  // afterwards.
   void Shutdown();
 
  private:
   struct Worker {
     std::string platform;
     std::atomic<bool> cancel{false};
+    std::atomic<bool> interrupted{false};  // cancelled by Shutdown, not by a client
+    bool finishing = false;  // its last store is all that is left; the platform is free (workers_mutex_)
     std::atomic<bool> done{false};
     std::thread thread;
   };

@@ -442,27 +442,42 @@ TEST_F(GrowthTest, GrowthCanDrawItsOwnRandomBehavioursOnAnEmptyPlatform) {
   EXPECT_EQ(versions.back().record.collective_count, 3);
 }
 
-TEST_F(GrowthTest, ShutdownCancelsARunningJob) {
+TEST_F(GrowthTest, ShutdownInterruptsARunningJobRatherThanCancellingIt) {
   SimulatedSpheroGateway gateway(core(), [](const RunJob&, int, GatewaySession&) { return false; });
   Result<JobRecord> started = core().jobs().StartGrowth(kSphero, Request());
   ASSERT_TRUE(started.ok()) << started.status().message();
   while (gateway.runs() < 1) std::this_thread::sleep_for(1ms);
   core().Shutdown();
   const JobRecord job = *core().jobs().GetJob(started->id);
-  EXPECT_EQ(job.state, "cancelled");
+  EXPECT_EQ(job.state, "interrupted");
+  EXPECT_THAT(job.message, HasSubstr("the server shut down"));
   EXPECT_EQ(Versions(), 1u);
   EXPECT_EQ(core().jobs().StartGrowth(kSphero, Request()).status().code(), Status::Code::kFailedPrecondition);
 }
 
-TEST_F(GrowthTest, AJobACrashLeftRunningIsFailedOnTheNextStart) {
+TEST_F(GrowthTest, AJobACrashLeftRunningIsInterruptedOnTheNextStart) {
   Result<JobRecord> orphan = store().CreateJob({"", "grow", std::string(kSphero), "{}"});
   ASSERT_TRUE(orphan.ok());
   Restart();
   const JobRecord job = *core().jobs().GetJob(orphan->id);
-  EXPECT_EQ(job.state, "failed");
+  EXPECT_EQ(job.state, "interrupted");
   EXPECT_EQ(job.message, kInterruptedJobMessage);
   // A watcher that has seen the final state waits out its timeout and gets it again.
   EXPECT_EQ(core().jobs().WaitForJobChange(orphan->id, job, 20ms)->updated_at_ms, job.updated_at_ms);
+}
+
+// A client that waits for a job to end and starts the next at once must find the platform free
+// (issue 16: 3–4 of 10 tries were refused, the job marked finished before its worker let go).
+TEST_F(GrowthTest, TheNextJobCanStartTheMomentTheLastIsSeenToEnd) {
+  SimulatedSpheroGateway gateway(core(), [](const RunJob&, int, GatewaySession&) { return true; });
+  GrowthRequest request = Request();
+  request.max_steps = 1;
+  for (int attempt = 0; attempt < 10; ++attempt) {
+    request.seed = static_cast<std::uint64_t>(attempt + 1);
+    Result<JobRecord> started = core().jobs().StartGrowth(kSphero, request);
+    ASSERT_TRUE(started.ok()) << "attempt " << attempt << ": " << started.status().message();
+    EXPECT_EQ(WaitUntilFinal(started->id).state, "succeeded") << attempt;
+  }
 }
 
 }  // namespace

@@ -7,7 +7,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include "engine/platform/trajectory_features.h"
 #include "server/core/core_test_support.h"
+#include "server/core/stored_frames.h"
 
 namespace comot {
 namespace {
@@ -66,6 +68,45 @@ TEST_F(LibraryTest, ARebuildFromThePresetTelemetryBecomesTheActiveVersionOne) {
   EXPECT_EQ(second, 2);
   EXPECT_EQ(*core().platforms().GetPlatform(kSphero)->active_version, 1);
   EXPECT_FALSE(libraries().GetLibraryVersion(kSphero, 2)->info.active);
+}
+
+// A rebuild's robot data is every behaviour labelled random or collective that has telemetry, by id,
+// with its windows in the order they were stored, and nothing else however the platform's telemetry
+// is spread: the rebuilt library is the one BuildLibrary makes from exactly that.
+TEST_F(LibraryTest, ARebuildIsBuiltFromEveryLabelledBehavioursWindowsInStoredOrderAndNothingElse) {
+  IngestPresetWindows();
+  ASSERT_TRUE(core().telemetry().IngestWindow(PresetWindow("SR1", 101, 7)).ok());
+  ASSERT_TRUE(core().telemetry().IngestWindow(PresetWindow("SC1", 102, 8)).ok());
+  TelemetryWindowInput unlabelled = PresetWindow("SR2", 103);
+  unlabelled.behaviour_id.reset();
+  unlabelled.params = Behaviour(kSphero, "SR2").params;
+  (*unlabelled.params)[Param::kRs] = 50;
+  ASSERT_TRUE(core().telemetry().IngestWindow(unlabelled).ok());
+  ASSERT_TRUE(store().AddBehaviour({0, std::string(kSphero), "never-run", "tuned", "collective", {}, 0}).ok());
+
+  RobotDataset expected;
+  const std::vector<TelemetryWindow> all_windows = *store().ListWindows(kSphero);
+  for (const BehaviourRecord& b : *store().ListBehaviours(kSphero)) {
+    if (b.label == "unlabelled") continue;
+    RobotBehaviour robot{b.name, b.label == "collective", b.params, {}};
+    for (const TelemetryWindow& window : all_windows) {
+      if (window.behaviour_id != b.id) continue;
+      const std::vector<double> rows = TrajectoryFeatures(*DecodeWindowTrajectory(window), b.params);
+      robot.raw_rows.insert(robot.raw_rows.end(), rows.begin(), rows.end());
+    }
+    if (!robot.raw_rows.empty()) expected.behaviours.push_back(std::move(robot));
+  }
+  ASSERT_EQ(expected.behaviours.size(), 12u);
+  Result<TransferLibrary> want =
+      BuildLibrary(BundledArtefacts().source_statistics, expected, *core().platforms().Description(kSphero), {});
+  ASSERT_TRUE(want.ok()) << want.status().message();
+
+  Result<LibraryVersionInfo> built = libraries().RebuildLibrary(kSphero, {}, true);
+  ASSERT_TRUE(built.ok()) << built.status().message();
+  EXPECT_EQ(built->record.window_count, 14);
+  TransferLibrary rebuilt = *libraries().GetLibraryVersion(kSphero, built->record.version)->library;
+  rebuilt.metrics.build_seconds = want->metrics.build_seconds;  // the one field a clock decides
+  EXPECT_EQ(rebuilt.ToJson(), want->ToJson());
 }
 
 TEST_F(LibraryTest, OptionsWhoseViewTheKnowledgeBaseCannotReadAreRefused) {

@@ -1,24 +1,32 @@
 #include "server/core/stored_robot_data.h"
 
+#include <array>
+#include <span>
+#include <string_view>
+
 #include "engine/platform/trajectory_features.h"
 #include "server/core/stored_frames.h"
 
 namespace comot {
 namespace {
 
-bool Selected(const BehaviourRecord& behaviour, BehaviourSelection selection) {
-  if (behaviour.label == "random") return true;
-  return selection == BehaviourSelection::kLabelled && behaviour.label == "collective";
+constexpr std::array<std::string_view, 2> kLabelledLabels = {"random", "collective"};
+constexpr std::array<std::string_view, 1> kRandomLabels = {"random"};
+
+std::span<const std::string_view> LabelsOf(BehaviourSelection selection) {
+  if (selection == BehaviourSelection::kLabelled) return kLabelledLabels;
+  return kRandomLabels;
 }
 
 }  // namespace
 
 Result<StoredRobotData> LoadStoredRobotData(Store& store, std::string_view platform, BehaviourSelection selection) {
-  Result<std::vector<BehaviourRecord>> behaviours = store.ListBehaviours(platform);
+  // Only the selected behaviours' windows are read, so the cost follows the library's data, not the
+  // platform's telemetry (most of which may be unlabelled recordings).
+  Result<std::vector<BehaviourRecord>> behaviours = store.ListBehavioursWithWindows(platform, LabelsOf(selection));
   if (!behaviours.ok()) return behaviours.status();
   StoredRobotData out;
   for (const BehaviourRecord& behaviour : *behaviours) {
-    if (!Selected(behaviour, selection)) continue;
     Result<std::vector<TelemetryWindow>> windows = store.ListWindows(platform, behaviour.id);
     if (!windows.ok()) return windows.status();
     if (windows->empty()) continue;

@@ -135,7 +135,10 @@ TEST_F(TelemetryTest, EveryRejectionNamesItsFieldAndChangesNothing) {
   const std::vector<Case> cases = {
       {"unknown platform", [](auto& w) { w.platform = "roomba"; }, Status::Code::kNotFound, "platform 'roomba'"},
       {"gateway id", [](auto& w) { w.gateway_id = "two words"; }, Status::Code::kInvalidArgument, "gateway_id"},
-      {"sequence", [](auto& w) { w.sequence = -1; }, Status::Code::kInvalidArgument, "sequence must not be negative"},
+      {"sequence 0", [](auto& w) { w.sequence = 0; }, Status::Code::kInvalidArgument,
+       "sequence must be at least 1 (a sender numbers its windows 1, 2, …), got 0"},
+      {"negative sequence", [](auto& w) { w.sequence = -1; }, Status::Code::kInvalidArgument,
+       "sequence must be at least 1"},
       {"no behaviour", [](auto& w) { w.behaviour_id.reset(); }, Status::Code::kInvalidArgument,
        "behaviour_id or params"},
       {"both", [&](auto& w) { w.params = Behaviour(kSphero, "SR1").params; }, Status::Code::kInvalidArgument,
@@ -178,23 +181,35 @@ TEST_F(TelemetryTest, EveryRejectionNamesItsFieldAndChangesNothing) {
   EXPECT_FALSE(core().telemetry().LastSequence("recorder")->has_value());
 }
 
-TEST_F(TelemetryTest, AWindowOverFourMebibytesIsRefused) {
+// The limits at their boundaries: 4096 frames is a window, 4097 is not; 64 robots fit 4064 frames in
+// 4 MiB (16 bytes per robot and 8 per frame), not one more.
+TEST_F(TelemetryTest, WindowLimitsHoldExactlyAtTheirBoundaries) {
+  TelemetryWindowInput longest = PresetWindow("SR1", 1);
+  longest.frames.resize(kMaxWindowFrames, longest.frames[0]);
+  const Result<WindowReceipt> stored = core().telemetry().IngestWindow(longest);
+  ASSERT_TRUE(stored.ok()) << stored.status().message();
+  EXPECT_EQ(stored->outcome, WindowOutcome::kAccepted);
+  TelemetryWindowInput too_long = PresetWindow("SR1", 2);
+  too_long.frames.resize(kMaxWindowFrames + 1, too_long.frames[0]);
+  EXPECT_THAT(core().telemetry().IngestWindow(too_long).status().message(),
+              HasSubstr("frames has 4097 frames, more than the 4096 a window may hold"));
+
   PlatformDescription big = SpheroPlatform();
   big.name = "big";
   big.agent_count = kMaxWindowRobots;
   ASSERT_TRUE(core().platforms().CreatePlatform(big).ok());
-  TelemetryWindowInput window = PresetWindow("SR1", 1);
-  window.platform = "big";
-  window.behaviour_id.reset();
-  window.params = Behaviour(kSphero, "SR1").params;
+  TelemetryWindowInput widest = PresetWindow("SR1", 3);
+  widest.platform = "big";
+  widest.behaviour_id.reset();
+  widest.params = Behaviour(kSphero, "SR1").params;
   TrajectoryFrame frame;
   frame.swarm.Resize(kMaxWindowRobots);
-  window.frames.assign(kMaxWindowFrames, frame);
-  const Status s = core().telemetry().IngestWindow(window).status();
-  EXPECT_EQ(s.code(), Status::Code::kInvalidArgument);
-  EXPECT_THAT(s.message(), HasSubstr("more than the 4 MiB"));
-  window.frames.resize(kMaxWindowFrames / 2);
-  EXPECT_TRUE(core().telemetry().IngestWindow(window).ok());
+  widest.frames.assign(4064, frame);
+  EXPECT_TRUE(core().telemetry().IngestWindow(widest).ok());
+  widest.sequence = 4;
+  widest.frames.push_back(frame);
+  EXPECT_THAT(core().telemetry().IngestWindow(widest).status().message(),
+              HasSubstr("frames would take 4195080 bytes stored, more than the 4 MiB a window may hold"));
 }
 
 TEST_F(TelemetryTest, ABatchStoresItsGoodWindowsWhateverElseItHolds) {

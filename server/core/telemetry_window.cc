@@ -68,8 +68,9 @@ Status ValidateFrames(std::span<const TrajectoryFrame> frames, const PlatformDes
 
 Status ValidateWindowInput(const TelemetryWindowInput& window, const PlatformDescription& platform) {
   COMOT_RETURN_IF_ERROR(ValidateIdentifier("gateway_id", window.gateway_id));
-  if (window.sequence < 0) {
-    return Status::InvalidArgument("sequence must not be negative, got " + std::to_string(window.sequence));
+  if (window.sequence < 1) {
+    return Status::InvalidArgument("sequence must be at least 1 (a sender numbers its windows 1, 2, …), got " +
+                                   std::to_string(window.sequence));
   }
   if (window.behaviour_id.has_value() == window.params.has_value()) {
     return Status::InvalidArgument(window.params ? "give behaviour_id or params, not both"

@@ -4,8 +4,11 @@
 // wherever robot frames enter the server: uploaded windows, a gateway's finished run, the recent
 // frames of a Tune request.
 //
-// Limits: a window holds 1–4096 frames of 1–64 robots and at most 4 MiB stored, so one request can
-// never hold a request thread or the store's lock for long; longer recordings are several windows.
+// Limits: a window holds 1–4096 frames of 1–64 robots and at most 4 MiB stored (16 bytes per robot
+// and 8 per frame: 4096 frames of up to 63 robots, 4064 of 64), so one request can never hold a
+// request thread or the store's lock for long; longer recordings are several windows. 4096 frames is
+// also the longest run a gateway may report (a RunJob's ticks, server/core/job_runner.cc): 17 minutes
+// of a Sphero's 0.25 s ticks, 7 of a Pioneer's 0.1 s.
 // Every frame must hold exactly the platform's agent_count robots — a window of fewer robots would be
 // featurised as a different swarm (neighbour counts, centroids) and silently bias the library, so it
 // is rejected rather than padded or accepted.
@@ -31,7 +34,7 @@ inline constexpr std::size_t kMaxWindowBytes = std::size_t{4} << 20;  // as stor
 
 struct TelemetryWindowInput {
   std::string gateway_id;     // the sender; with `sequence` it identifies the window (retries reuse both)
-  std::int64_t sequence = 0;  // ≥ 0, per gateway
+  std::int64_t sequence = 0;  // ≥ 1, per gateway
   std::string platform;
   // The configuration the robots ran: exactly one of a stored behaviour of the same platform, or its
   // 11 parameters (the core files the window under the platform's behaviour with exactly these

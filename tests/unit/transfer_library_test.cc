@@ -2,6 +2,10 @@
 // set, robot data from the Sphero simulation, libraries in both modes, serialisation, growth.
 #include <cmath>
 #include <cstdio>
+#include <functional>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
@@ -173,14 +177,129 @@ TEST(TransferLibrary, MalformedDocumentsAreRejectedNamingTheField) {
   ASSERT_TRUE(lib.ok());
   nlohmann::json json = nlohmann::json::parse(lib->ToJson());
   json["mode"] = "quadratic";
-  EXPECT_THAT(TransferLibrary::FromJson(json.dump()).status().message(), HasSubstr("unknown mode 'quadratic'"));
+  EXPECT_THAT(TransferLibrary::FromJson(json.dump()).status().message(),
+              HasSubstr("mode 'quadratic' is not one of paper, robust"));
   json = nlohmann::json::parse(lib->ToJson());
   json["features_r2b"]["features"][2]["kld"] = "x";
-  EXPECT_THAT(TransferLibrary::FromJson(json.dump()).status().message(), HasSubstr("features_r2b: field 'kld'"));
+  EXPECT_THAT(TransferLibrary::FromJson(json.dump()).status().message(),
+              HasSubstr("features_r2b.features[2].kld must be a number, got string"));
   json = nlohmann::json::parse(lib->ToJson());
   json["view"] = "raw12";  // the mappings are of the recognition view
-  EXPECT_THAT(TransferLibrary::FromJson(json.dump()).status().message(), HasSubstr("not those of the library's view"));
+  EXPECT_THAT(TransferLibrary::FromJson(json.dump()).status().message(), HasSubstr("than those of the library's view"));
   EXPECT_THAT(TransferLibrary::FromJson("[]").status().message(), HasSubstr("not a JSON object"));
+}
+
+// Every library the builder can make, in every option, reads back as itself: the checks below refuse
+// only what no honest export holds.
+TEST(TransferLibrary, EveryHonestLibraryPassesTheDocumentChecks) {
+  for (ConfigurationTransfer configuration :
+       {ConfigurationTransfer::kGrounded, ConfigurationTransfer::kAlgorithm1, ConfigurationTransfer::kBounds}) {
+    for (TransferMode mode : {TransferMode::kRobust, TransferMode::kPaper}) {
+      for (SimilarFeature selection : {SimilarFeature::kSameName, SimilarFeature::kMinKld, SimilarFeature::kMaxKld}) {
+        for (FeatureView view : {FeatureView::kRecognition, FeatureView::kRecognition7, FeatureView::kRaw12}) {
+          for (SourceBalance balance : {SourceBalance::kClassBalanced, SourceBalance::kRobotShare}) {
+            const LibraryOptions options{{mode, selection}, configuration, view, balance};
+            Result<TransferLibrary> lib = BuildLibrary(SmallSource(), SpheroOneShotData(), Sphero(), options);
+            ASSERT_TRUE(lib.ok()) << lib.status().message();
+            Result<TransferLibrary> back = TransferLibrary::FromJson(lib->ToJson());
+            ASSERT_TRUE(back.ok()) << ConfigurationTransferName(configuration) << " " << ModeName(mode) << " "
+                                   << SelectionName(selection) << " " << ViewName(view) << " " << BalanceName(balance)
+                                   << ": " << back.status().message();
+            EXPECT_EQ(back->ToJson(), lib->ToJson());
+          }
+        }
+      }
+    }
+  }
+}
+
+// Forged numbers that parse as JSON (issue 16: mean 1e308, min > max, bins 0 or 10^9, smoothing −1
+// each became a library version and changed Tune's answer) are refused, naming the field.
+TEST(TransferLibrary, ForgedDocumentsAreRejectedNamingTheField) {
+  LibraryOptions options;
+  options.configuration = ConfigurationTransfer::kAlgorithm1;
+  options.transfer.selection = SimilarFeature::kMinKld;
+  Result<TransferLibrary> lib = BuildLibrary(SmallSource(), SpheroOneShotData(), Sphero(), options);
+  ASSERT_TRUE(lib.ok());
+  const nlohmann::json honest = nlohmann::json::parse(lib->ToJson());
+  ASSERT_TRUE(TransferLibrary::FromJson(honest.dump()).ok());
+  const int best = honest["features_r2b"]["features"][3]["source"].get<int>();
+  const int other = best == 0 ? 1 : 0;
+  const std::vector<std::pair<std::function<void(nlohmann::json&)>, std::string>> forgeries = {
+      {[](auto& j) { j["features_r2b"]["features"][3]["source_stats"]["mean"] = 1e308; },
+       "features_r2b.features[3].source_stats.mean must be a finite number within ±3.40282e+38, got 1e+308"},
+      {[](auto& j) { j["config_b2r"]["features"][4]["target_stats"]["min"] = 1e9; },
+       "config_b2r.features[4].target_stats.min 1e+09 exceeds max"},
+      {[](auto& j) { j["features_b2r"]["features"][0]["source_stats"]["sd"] = -1; },
+       "features_b2r.features[0].source_stats.sd must not be below 0, got -1"},
+      {[](auto& j) { j["bins"] = 0; }, "bins must be within [2, 4096], got 0"},
+      {[](auto& j) { j["features_r2b"]["bins"] = 1'000'000'000; },
+       "features_r2b.bins must be within [2, 4096], got 1000000000"},
+      {[](auto& j) { j["features_r2b"]["bins"] = 64; },
+       "features_r2b.bins must be 50 as the library's options say, got 64"},
+      {[](auto& j) { j["smoothing"] = -1; }, "smoothing must be within (0, 1e+06], got -1"},
+      {[](auto& j) { j["config_r2b"]["smoothing"] = 0; }, "config_r2b.smoothing must be within (0, 1e+06], got 0"},
+      {[](auto& j) { j["features_r2b"]["mode"] = "paper"; },
+       "features_r2b.mode must be 'robust' as the library's options say, got 'paper'"},
+      {[](auto& j) { j["random_behaviours"] = -3; }, "random_behaviours must be within [0, 2147483647], got -3"},
+      {[](auto& j) { j["collective_behaviours"] = 7; },
+       "behaviour_names must name the random_behaviours + collective_behaviours (13, at least 1) it was built "
+       "from, got 12"},
+      {[](auto& j) { j["source_structured_share"] = 0.9; },
+       "source_structured_share must be 0.5 for a class_balanced library"},
+      {[](auto& j) { j["features_r2b"]["features"][3]["source"] = 11; },
+       "features_r2b.features[3].source must be within [0, 10], got 11"},
+      {[other](auto& j) { j["features_r2b"]["features"][3]["source"] = other; },
+       "features_r2b.features[3].kld is"},
+      {[other](auto& j) {
+         j["features_r2b"]["features"][3]["source"] = other;
+         j["features_r2b"]["features"][3]["kld"] = j["features_r2b"]["divergences"][3][other];
+       },
+       "features_r2b.features[3].source does not have the smallest divergence of its row (min_kld selection)"},
+      {[](auto& j) { j["features_r2b"]["divergences"][2][5] = -0.5; },
+       "features_r2b.divergences[2][5] must not be below"},
+      {[](auto& j) { j["features_r2b"]["divergences"][2].erase(5); },
+       "features_r2b.divergences[2] must hold one KLD per feature (11)"},
+      {[](auto& j) { j["config_r2b"]["features"].erase(10); },
+       "config_r2b.features must hold one mapping per feature (11)"},
+      {[](auto& j) { j["metrics"]["robot_rows"] = 0; }, "metrics.robot_rows must be within [1, "},
+      {[](auto& j) { j["metrics"]["mean_feature_kld"] = 0.25; },
+       "metrics.mean_feature_kld is 0.25 but the R2B mapping's KLDs average"},
+      {[](auto& j) { j["platform"] = "Sphero BOLT"; }, "platform 'Sphero BOLT' must be 1-64 characters"},
+      {[](auto& j) { j.erase("source_statistics_id"); }, "source_statistics_id is missing"},
+  };
+  for (const auto& [forge, message] : forgeries) {
+    nlohmann::json forged = honest;
+    forge(forged);
+    const Status status = TransferLibrary::FromJson(forged.dump()).status();
+    EXPECT_EQ(status.code(), Status::Code::kInvalidArgument) << message;
+    EXPECT_THAT(status.message(), HasSubstr(message));
+  }
+
+  // A grounded library's parameter mappings are scalings with Algorithm 1's default options, whatever
+  // the library's own.
+  Result<TransferLibrary> grounded = BuildLibrary(SmallSource(), SpheroOneShotData(), Sphero(), {});
+  ASSERT_TRUE(grounded.ok());
+  nlohmann::json forged = nlohmann::json::parse(grounded->ToJson());
+  forged["config_r2b"]["selection"] = "min_kld";
+  EXPECT_THAT(TransferLibrary::FromJson(forged.dump()).status().message(),
+              HasSubstr("config_r2b.selection must be 'same_name' as every grounded configuration mapping has, got "
+                        "'min_kld'"));
+}
+
+TEST(TransferLibrary, TheBuilderTakesTheBinsAndSmoothingADocumentMayHold) {
+  LibraryOptions options;
+  options.transfer.bins = kMaxBins + 1;
+  EXPECT_THAT(BuildLibrary(SmallSource(), SpheroOneShotData(), Sphero(), options).status().message(),
+              HasSubstr("bins must be within [2, 4096], got 4097"));
+  options.transfer.bins = kMaxBins;
+  options.transfer.smoothing = 0.0;
+  EXPECT_THAT(BuildLibrary(SmallSource(), SpheroOneShotData(), Sphero(), options).status().message(),
+              HasSubstr("smoothing must be within (0, 1e+06], got 0"));
+  options.transfer.smoothing = kMaxSmoothing;
+  Result<TransferLibrary> widest = BuildLibrary(SmallSource(), SpheroOneShotData(), Sphero(), options);
+  ASSERT_TRUE(widest.ok()) << widest.status().message();
+  EXPECT_TRUE(TransferLibrary::FromJson(widest->ToJson()).ok());
 }
 
 TEST(TransferLibrary, RejectsDataItCannotBuildFrom) {

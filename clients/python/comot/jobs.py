@@ -16,18 +16,19 @@ from comot.v1 import jobs_pb2, jobs_pb2_grpc
 
 
 class JobState(enum.Enum):
-    """QUEUED → RUNNING → SUCCEEDED, FAILED or CANCELLED."""
+    """QUEUED → RUNNING → SUCCEEDED, FAILED, CANCELLED (by a client) or INTERRUPTED (the server stopped)."""
 
     QUEUED = jobs_pb2.Job.QUEUED
     RUNNING = jobs_pb2.Job.RUNNING
     SUCCEEDED = jobs_pb2.Job.SUCCEEDED
     FAILED = jobs_pb2.Job.FAILED
     CANCELLED = jobs_pb2.Job.CANCELLED
+    INTERRUPTED = jobs_pb2.Job.INTERRUPTED
 
     @property
     def terminal(self) -> bool:
         """Whether the job has ended."""
-        return self in (JobState.SUCCEEDED, JobState.FAILED, JobState.CANCELLED)
+        return self in (JobState.SUCCEEDED, JobState.FAILED, JobState.CANCELLED, JobState.INTERRUPTED)
 
 
 @dataclass(frozen=True)

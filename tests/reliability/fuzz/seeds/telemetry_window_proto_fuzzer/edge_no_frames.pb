@@ -1,0 +1,3 @@
+
+laptop-1
+spherobolt 
