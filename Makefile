@@ -14,7 +14,7 @@ DEBIAN_TEST_PACKAGES := curl dbus-daemon clang libclang-rt-dev python3 python3-y
 DEBIAN_IMAGE_PACKAGES := podman mmdebstrap fuse-overlayfs uidmap
 COMOTCTL := $(BUILD_DIR)/clients/comotctl/comotctl
 
-.PHONY: deps test-deps print-debian-packages build run test bench image knowledge-base policy \
+.PHONY: deps test-deps print-debian-packages build run test bench reliability image knowledge-base policy \
         source-statistics comot-report paper outcomes clean
 
 # install_missing PACKAGES: installs the ones dpkg does not have, as root or through sudo. Without
@@ -66,6 +66,14 @@ test: test-deps build
 
 bench: build
 	./bench/run_all.sh $(BUILD_DIR)
+
+# The reliability suite's long form (issue 16; ctest runs the short one): every fuzz target to
+# 1 000 000 executions, the crash test with 50 kills of comotd, the load bench at 200 streams × 60 s.
+# About 40 min on 2 cores.
+reliability: test-deps build
+	./tests/reliability/fuzz/run_all_fuzzers.sh $(BUILD_DIR) 1000000
+	COMOT_RELIABILITY_KILLS=50 $(BUILD_DIR)/tests/reliability/crash_test
+	$(BUILD_DIR)/bench/load_bench
 
 # The container image localhost/comot:latest (docker/Dockerfile: comotd + comot-gateway, non-root),
 # built with podman on a Debian 12 base made locally by mmdebstrap; ~25 min on 2 cores. The smoke

@@ -21,17 +21,28 @@ namespace {
 enum class BodyRead { kComplete, kTooLarge, kTooSlow };
 
 // Reads the whole body unless it exceeds `limit` bytes or is not in by `deadline` (the rest stays
-// unread). civetweb's own timeout bounds each read, not the whole body, so a client trickling a
-// byte at a time would otherwise hold the connection for as long as it likes.
+// unread). civetweb's mg_read returns only once it has all it was asked for or a single wait
+// exceeds its timeout, so a client trickling a byte at a time would hold one large read open for as
+// long as it likes. Each read therefore asks for what the client's last read rate delivers in the
+// time left (1 byte to 64 KiB, doubling while reads come back at once): a fast client soon reads in
+// full chunks, a trickling one in single bytes, and the deadline is looked at between them.
 BodyRead ReadBody(mg_connection* connection, size_t limit, std::chrono::steady_clock::time_point deadline,
                   std::string* body) {
-  char buffer[64 * 1024];
+  constexpr size_t kMaxChunk = 64 * 1024;
+  char buffer[kMaxChunk];
+  size_t chunk = 1;
   while (true) {
-    if (std::chrono::steady_clock::now() > deadline) return BodyRead::kTooSlow;
-    const int n = mg_read(connection, buffer, sizeof(buffer));
-    if (n <= 0) return std::chrono::steady_clock::now() > deadline ? BodyRead::kTooSlow : BodyRead::kComplete;
+    const auto before = std::chrono::steady_clock::now();
+    if (before > deadline) return BodyRead::kTooSlow;
+    const int n = mg_read(connection, buffer, chunk);
+    const auto after = std::chrono::steady_clock::now();
+    if (n <= 0) return after > deadline ? BodyRead::kTooSlow : BodyRead::kComplete;
     if (body->size() + static_cast<size_t>(n) > limit) return BodyRead::kTooLarge;
     body->append(buffer, static_cast<size_t>(n));
+    const double seconds = std::chrono::duration<double>(after - before).count();
+    const double left = std::chrono::duration<double>(deadline - after).count();
+    const double affordable = seconds > 0.0 ? static_cast<double>(n) / seconds * left : static_cast<double>(kMaxChunk);
+    chunk = std::clamp(std::min(chunk * 2, static_cast<size_t>(std::max(1.0, affordable))), size_t{1}, kMaxChunk);
   }
 }
 

@@ -52,9 +52,6 @@ class ComotApi {
   Result<v1::Job> GetJob(const std::string& job_id);
   Result<std::vector<v1::ConnectedGateway>> Gateways(std::string_view platform);
 
-  const std::string& token() const { return token_; }
-  const std::shared_ptr<grpc::Channel>& channel() const { return channel_; }
-
  private:
   std::unique_ptr<grpc::ClientContext> Context() const { return CallContext(token_, std::chrono::seconds(20)); }
 
