@@ -204,12 +204,7 @@ class CrashTest : public ::testing::Test {
 
   // The database as the restarted (or stopped) comotd holds it.
   void ExpectEverythingKept(const std::map<std::string, std::uint64_t>& acknowledged) {
-    Result<StoredDatabase> db = StoredDatabase::Open(dir_.db_path());
-    ASSERT_TRUE(db.ok()) << db.status().message();
-    const Result<std::string> integrity = db->IntegrityCheck();
-    ASSERT_TRUE(integrity.ok()) << integrity.status().message();
-    EXPECT_EQ(*integrity, "ok");
-    Result<std::map<std::string, std::vector<std::int64_t>>> stored = db->Sequences();
+    Result<std::map<std::string, std::vector<std::int64_t>>> stored = IntactSequences(dir_.db_path());
     ASSERT_TRUE(stored.ok()) << stored.status().message();
     for (auto& [sender, sequences] : *stored) {
       const auto it = acknowledged.find(sender);
@@ -222,9 +217,6 @@ class CrashTest : public ::testing::Test {
         EXPECT_TRUE(stored->count(sender)) << sender << " acknowledged up to " << highest;
       }
     }
-    const Result<std::vector<std::string>> miscounted = db->MiscountedPlatforms();
-    ASSERT_TRUE(miscounted.ok()) << miscounted.status().message();
-    EXPECT_EQ(*miscounted, std::vector<std::string>{});
   }
 
   void ExpectActiveLibraryReadable() {

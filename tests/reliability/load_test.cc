@@ -45,20 +45,12 @@ TEST(LoadTest, ManyStreamsAndSlowConnectionsLoseNothingAndLockNobodyOut) {
   EXPECT_EQ(results->slow.connected(), options.slow_connections);
   EXPECT_EQ(results->exit_code, 0);
 
-  Result<StoredDatabase> db = StoredDatabase::Open(dir.db_path());
-  ASSERT_TRUE(db.ok()) << db.status().message();
-  const Result<std::string> integrity = db->IntegrityCheck();
-  ASSERT_TRUE(integrity.ok()) << integrity.status().message();
-  EXPECT_EQ(*integrity, "ok");
-  Result<std::map<std::string, std::vector<std::int64_t>>> stored = db->Sequences();
+  Result<std::map<std::string, std::vector<std::int64_t>>> stored = IntactSequences(dir.db_path());
   ASSERT_TRUE(stored.ok()) << stored.status().message();
   for (const StreamOutcome& stream : streams.streams) {
     EXPECT_EQ(CheckSender(stream.gateway_id, (*stored)[stream.gateway_id], stream.acknowledged), "");
     EXPECT_EQ((*stored)[stream.gateway_id].size(), stream.sent) << stream.gateway_id;
   }
-  const Result<std::vector<std::string>> miscounted = db->MiscountedPlatforms();
-  ASSERT_TRUE(miscounted.ok()) << miscounted.status().message();
-  EXPECT_EQ(*miscounted, std::vector<std::string>{});
 }
 
 }  // namespace

@@ -72,4 +72,16 @@ std::string CheckSender(const std::string& sender, const std::vector<std::int64_
   return "";
 }
 
+Result<std::map<std::string, std::vector<std::int64_t>>> IntactSequences(const std::filesystem::path& db) {
+  Result<StoredDatabase> database = StoredDatabase::Open(db);
+  if (!database.ok()) return database.status();
+  const Result<std::string> integrity = database->IntegrityCheck();
+  if (!integrity.ok()) return integrity.status();
+  if (*integrity != "ok") return Status::Internal("integrity_check: " + *integrity);
+  const Result<std::vector<std::string>> miscounted = database->MiscountedPlatforms();
+  if (!miscounted.ok()) return miscounted.status();
+  if (!miscounted->empty()) return Status::Internal("window counters wrong: " + miscounted->front());
+  return database->Sequences();
+}
+
 }  // namespace comot::reliability

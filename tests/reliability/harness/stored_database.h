@@ -32,6 +32,11 @@ class StoredDatabase {
   Database database_;
 };
 
+// Every sender's stored sequences (StoredDatabase::Sequences) of the file at `db` once it is found
+// intact and every platform's window counter right; otherwise what is wrong (a failed check is
+// INTERNAL naming it). What the crash and load tests both require of a database comotd left.
+Result<std::map<std::string, std::vector<std::int64_t>>> IntactSequences(const std::filesystem::path& db);
+
 // Empty when a sender's `stored` sequences are 1 … N, each once, and hold every `acknowledged` one
 // (windows go to the store in the order they were sent, so a gap is a window lost); otherwise what
 // is wrong, naming the sender.
